@@ -6,11 +6,16 @@
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
 use nav::state::{FullState, LocalState, PlanarState};
 use nav::strapdown::{
-    integrate_increments, integrate_rates, FlatMechanization, FullMechanization,
+    integrate_increments, integrate_rates, FlatMechanization, FullMechanization, Mechanization,
     PlanarMechanization,
 };
 use nav::LocalFrame;
+use nav::{CompensatedIncrement, ImuIncrement};
 use std::hint::black_box;
+
+// the allocator of the `pidr-bench` binary, so that output vectors cost what they cost there
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 fn simulator(c: &mut Criterion) {
     let scenario = sim::datasets::scenario("auv-t10").expect("built-in scenario");
@@ -59,6 +64,17 @@ fn mechanization(c: &mut Criterion) {
             BatchSize::SmallInput,
         )
     });
+    // the step alone: the state advanced in place, nothing stored
+    let compensated = compensate(incs);
+    g.bench_function("full, step only", |b| {
+        b.iter(|| {
+            let mut s = full0;
+            for c in &compensated {
+                FullMechanization.step(&mut s, c);
+            }
+            black_box(s)
+        })
+    });
     g.bench_function("full, rates", |b| {
         b.iter_batched(
             || full0,
@@ -75,6 +91,15 @@ fn mechanization(c: &mut Criterion) {
             BatchSize::SmallInput,
         )
     });
+    g.bench_function("flat, step only", |b| {
+        b.iter(|| {
+            let mut s = local0;
+            for c in &compensated {
+                flat.step(&mut s, c);
+            }
+            black_box(s)
+        })
+    });
     let planar0 = PlanarState::from_pose(&truth[0]);
     g.bench_function("planar, rates", |b| {
         b.iter_batched(
@@ -84,6 +109,18 @@ fn mechanization(c: &mut Criterion) {
         )
     });
     g.finish();
+}
+
+/// The compensated increments of a stream (coning and sculling), as the integrators form them.
+fn compensate(incs: &[ImuIncrement]) -> Vec<CompensatedIncrement> {
+    let mut previous = None;
+    incs.iter()
+        .map(|inc| {
+            let c = CompensatedIncrement::from_increments(previous, inc);
+            previous = Some(inc);
+            c
+        })
+        .collect()
 }
 
 criterion_group!(benches, simulator, mechanization);

@@ -7,6 +7,10 @@
 //! (Earth and transport rates). The paper prints the Earth rate as 7.2921158 rad/s; the correct
 //! value is 7.292115e-5 rad/s (WGS-84).
 
+mod point;
+
+pub use point::{EarthPoint, Latitude};
+
 use crate::frames::{Ecef, Nav, Rotation, Vec3};
 use nalgebra::{Matrix3, Vector3};
 
@@ -51,49 +55,38 @@ impl Geodetic {
 
 /// Meridian radius of curvature R_M (north-south) [m].
 pub fn meridian_radius(lat: f64) -> f64 {
-    let s = lat.sin();
-    let d = 1.0 - ECCENTRICITY_SQ * s * s;
-    SEMI_MAJOR_AXIS * (1.0 - ECCENTRICITY_SQ) / (d * d.sqrt())
+    Latitude::new(lat).meridian_radius()
 }
 
 /// Transverse (prime vertical) radius of curvature R_N (east-west) [m].
 pub fn transverse_radius(lat: f64) -> f64 {
-    let s = lat.sin();
-    SEMI_MAJOR_AXIS / (1.0 - ECCENTRICITY_SQ * s * s).sqrt()
+    Latitude::new(lat).transverse_radius()
 }
 
 /// Normal gravity magnitude at latitude `lat` and height `height` (Somigliana with the
 /// second-order height correction) [m/s^2].
 pub fn normal_gravity(lat: f64, height: f64) -> f64 {
-    let s2 = lat.sin().powi(2);
-    let g0 = GRAVITY_EQUATOR * (1.0 + SOMIGLIANA_K * s2) / (1.0 - ECCENTRICITY_SQ * s2).sqrt();
-    let m = EARTH_RATE * EARTH_RATE * SEMI_MAJOR_AXIS.powi(2) * SEMI_MINOR_AXIS / GM;
-    g0 * (1.0 - 2.0 / SEMI_MAJOR_AXIS * (1.0 + FLATTENING + m - 2.0 * FLATTENING * s2) * height
-        + 3.0 * height * height / SEMI_MAJOR_AXIS.powi(2))
+    EarthPoint::new(Latitude::new(lat), height).normal_gravity()
 }
 
 /// Normal gravity vector in NED, `[0, 0, g]` [m/s^2].
 pub fn gravity_n(pos: &Geodetic) -> Vec3<Nav> {
-    Vec3::new(0.0, 0.0, normal_gravity(pos.lat, pos.height))
+    EarthPoint::at(pos).gravity_n()
 }
 
 /// Earth rotation rate resolved in NED, omega_ie^n [rad/s].
 pub fn earth_rate_n(lat: f64) -> Vec3<Nav> {
-    Vec3::new(EARTH_RATE * lat.cos(), 0.0, -EARTH_RATE * lat.sin())
+    EarthPoint::new(Latitude::new(lat), 0.0).earth_rate_n()
 }
 
 /// Transport rate omega_en^n of the NED frame moving over the ellipsoid [rad/s].
 pub fn transport_rate_n(pos: &Geodetic, v_n: &Vec3<Nav>) -> Vec3<Nav> {
-    let rn = transverse_radius(pos.lat) + pos.height;
-    let rm = meridian_radius(pos.lat) + pos.height;
-    Vec3::new(v_n.y() / rn, -v_n.x() / rm, -v_n.y() * pos.lat.tan() / rn)
+    EarthPoint::at(pos).transport_rate_n(v_n)
 }
 
 /// Rate of change of geodetic position, the paper's D(phi, h) v^n: `[dlat, dlon, dheight]`.
 pub fn geodetic_rate(pos: &Geodetic, v_n: &Vec3<Nav>) -> Vector3<f64> {
-    let rn = transverse_radius(pos.lat) + pos.height;
-    let rm = meridian_radius(pos.lat) + pos.height;
-    Vector3::new(v_n.x() / rm, v_n.y() / (rn * pos.lat.cos()), -v_n.z())
+    EarthPoint::at(pos).geodetic_rate(v_n)
 }
 
 /// Geodetic to ECEF position [m].

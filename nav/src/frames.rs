@@ -201,7 +201,7 @@ impl<A: Frame, B: Frame> Rotation<A, B> {
     }
     /// The rotation by the rotation vector `phi` (exponential map), applied as C_A^B.
     pub fn from_rotation_vector(phi: Vector3<f64>) -> Self {
-        Self::from_quaternion(UnitQuaternion::from_scaled_axis(phi))
+        Self::from_quaternion(crate::so3::exp_quaternion(&phi))
     }
     /// The underlying quaternion.
     pub fn quaternion(&self) -> UnitQuaternion<f64> {
@@ -226,12 +226,21 @@ impl<A: Frame, B: Frame> Rotation<A, B> {
     /// Applies a right-multiplied incremental rotation: C_A^B * exp([phi x]) with `phi`
     /// resolved in `A` (used for body-frame attitude increments).
     pub fn rotated_in_source(&self, phi: Vector3<f64>) -> Self {
-        Self::from_quaternion(self.q * UnitQuaternion::from_scaled_axis(phi))
+        Self::from_quaternion(self.q * crate::so3::exp_quaternion(&phi))
     }
     /// Applies a left-multiplied incremental rotation: exp(-[zeta x]) * C_A^B with `zeta`
     /// resolved in `B` (the target frame rotating by `zeta` relative to inertial space).
     pub fn rotated_target(&self, zeta: Vector3<f64>) -> Self {
-        Self::from_quaternion(UnitQuaternion::from_scaled_axis(-zeta) * self.q)
+        Self::from_quaternion(crate::so3::exp_quaternion(&-zeta) * self.q)
+    }
+    /// Renormalises the quaternion to first order, q (3 - |q|^2) / 2 (nalgebra's
+    /// `renormalize_fast`): exact to round-off when |q| is 1 to round-off, as after a product
+    /// of unit quaternions; no square root or division, for the strapdown steps.
+    #[inline]
+    pub fn renormalized_fast(&self) -> Self {
+        let mut q = self.q;
+        q.renormalize_fast();
+        Self::from_quaternion(q)
     }
     /// Renormalises the quaternion (guards round-off over long runs).
     pub fn renormalized(&self) -> Self {

@@ -53,6 +53,7 @@ impl CompensatedIncrement {
     /// dv_rot = J(dtheta) dv + (dtheta_prev x dv + dv_prev x dtheta) / 12, where J is the SO(3)
     /// left Jacobian ([`so3_left_jacobian`]), which makes the rotation compensation exact for a
     /// constant rate (its first-order part is the classical dtheta x dv / 2).
+    #[inline]
     pub fn from_increments(previous: Option<&ImuIncrement>, current: &ImuIncrement) -> Self {
         let th = current.dtheta;
         let dv = current.dv;
@@ -75,6 +76,7 @@ impl CompensatedIncrement {
     /// dtheta = dt (w0 + w1) / 2, dv = dt (f0 + f1) / 2, phi = dtheta + dt^2 (w0 x w1) / 12 and
     /// dv_rot = J(dtheta) dv + dt^2 (w0 x f1 + f0 x w1) / 12 (exact for constant rates; the
     /// sculling term is the exact first-order term for linear rates).
+    #[inline]
     pub fn from_rates(s0: &ImuSample, s1: &ImuSample) -> Self {
         let dt = s1.t - s0.t;
         let th = (s0.w_b + s1.w_b) * (0.5 * dt);
@@ -117,19 +119,14 @@ impl CompensatedIncrement {
 /// integral_0^T exp(t [w x]) dt = T J(w T).
 pub fn so3_left_jacobian(phi: &Vec3<Body>) -> Matrix3<f64> {
     let p = phi.vector();
-    let a2 = p.norm_squared();
     let k = p.cross_matrix();
-    let (c1, c2) = if a2 < 1e-8 {
-        (0.5 - a2 / 24.0, 1.0 / 6.0 - a2 / 120.0)
-    } else {
-        let a = a2.sqrt();
-        ((1.0 - a.cos()) / a2, (a - a.sin()) / (a2 * a))
-    };
+    let (c1, c2) = crate::so3::left_jacobian_coefficients(p.norm_squared());
     Matrix3::identity() + k * c1 + k * k * c2
 }
 
+#[inline]
 fn rotate_by_jacobian(th: &Vec3<Body>, dv: &Vec3<Body>) -> Vec3<Body> {
-    Vec3::from_vector(so3_left_jacobian(th) * dv.vector())
+    Vec3::from_vector(crate::so3::left_jacobian_apply(&th.vector(), &dv.vector()))
 }
 
 /// Increments from rate samples by the trapezoidal rule (one increment per consecutive pair;

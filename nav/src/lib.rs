@@ -41,6 +41,7 @@ pub mod frames;
 pub mod imu;
 pub mod navigator;
 pub mod rates;
+pub mod so3;
 pub mod state;
 pub mod strapdown;
 pub mod units;

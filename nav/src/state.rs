@@ -1,6 +1,6 @@
 //! Navigation states of the three mechanization levels.
 
-use crate::earth::{Geodetic, LocalFrame};
+use crate::earth::{EarthPoint, Geodetic, LocalFrame};
 use crate::euler::Euler;
 use crate::frames::{Body, Nav, Rotation, Vec3};
 use crate::navigator::PoseSample;
@@ -16,9 +16,75 @@ pub struct FullState {
     pub v_n: Vec3<Nav>,
     /// Attitude C_b^n.
     pub c_b_n: Rotation<Body, Nav>,
+    /// The Earth quantities of `pos` left by the last step (see [`EarthCache`]).
+    pub(crate) earth: EarthCache,
+}
+
+/// The Earth quantities of the point a full-mechanization step ended at (latitude sine and
+/// cosine, radii of curvature and the reciprocals of the rate equations, an [`EarthPoint`]),
+/// carried to the next step so that it need not evaluate them again.
+///
+/// It is never part of a state's identity: it compares equal to any other cache. It is used
+/// only while its latitude and height are bit for bit the state's (code that moves `pos`
+/// makes the next step evaluate afresh), and at most [`EarthCache::MAX_AGE`] steps in a row,
+/// so the round-off of the per-step updates cannot build up.
+#[derive(Clone, Copy, Debug)]
+pub struct EarthCache {
+    // an empty cache holds a NaN latitude, which matches no state
+    point: EarthPoint,
+    age: u32,
+}
+
+impl Default for EarthCache {
+    fn default() -> Self {
+        Self {
+            point: EarthPoint::at(&Geodetic::new(f64::NAN, 0.0, 0.0)),
+            age: 0,
+        }
+    }
+}
+
+impl EarthCache {
+    /// Steps after which the point is evaluated afresh.
+    pub const MAX_AGE: u32 = 1024;
+
+    /// The cached point of `pos`, or a fresh evaluation.
+    #[inline]
+    pub(crate) fn take(&mut self, pos: &Geodetic) -> EarthPoint {
+        let p = self.point;
+        if p.latitude().value() == pos.lat && p.height() == pos.height && self.age < Self::MAX_AGE {
+            self.age += 1;
+            p
+        } else {
+            self.age = 0;
+            EarthPoint::at(pos)
+        }
+    }
+
+    /// Keeps `point` for the next step.
+    #[inline]
+    pub(crate) fn keep(&mut self, point: EarthPoint) {
+        self.point = point;
+    }
+}
+
+impl PartialEq for EarthCache {
+    fn eq(&self, _other: &Self) -> bool {
+        true
+    }
 }
 
 impl FullState {
+    /// A state at time `t` [s] with position, velocity and attitude.
+    pub fn new(t: f64, pos: Geodetic, v_n: Vec3<Nav>, c_b_n: Rotation<Body, Nav>) -> Self {
+        Self {
+            t,
+            pos,
+            v_n,
+            c_b_n,
+            earth: EarthCache::default(),
+        }
+    }
     /// The state as a pose, with north/east/down taken in `frame`.
     pub fn to_pose(&self, frame: &LocalFrame) -> PoseSample {
         PoseSample {
@@ -32,14 +98,13 @@ impl FullState {
     /// The state of a pose; its geodetic position is used when present, else it is derived
     /// from the north/east/down offset in `frame`.
     pub fn from_pose(pose: &PoseSample, frame: &LocalFrame) -> Self {
-        Self {
-            t: pose.t,
-            pos: pose
-                .geodetic
+        Self::new(
+            pose.t,
+            pose.geodetic
                 .unwrap_or_else(|| frame.to_geodetic(&pose.p_n)),
-            v_n: pose.v_n,
-            c_b_n: pose.c_b_n,
-        }
+            pose.v_n,
+            pose.c_b_n,
+        )
     }
 }
 

@@ -27,6 +27,7 @@ impl FlatMechanization {
 impl Mechanization for FlatMechanization {
     type State = LocalState;
 
+    #[inline]
     fn step(&self, state: &mut LocalState, inc: &CompensatedIncrement) {
         let g = Vec3::<Nav>::new(0.0, 0.0, self.gravity);
         let v_new = state.v_n + state.c_b_n * inc.dv + g * inc.dt;

@@ -2,13 +2,22 @@
 //!
 //! Attitude: C_b^n(k) = exp(-[zeta x]) C_b^n(k-1) exp([phi x]) with zeta = (omega_ie^n +
 //! omega_en^n) dt at mid-interval, exact for constant rates. Velocity: v(k) = v(k-1) +
-//! (I - [zeta x] / 2) C_b^n(k-1) dv_rot + (g^n - (2 omega_ie^n + omega_en^n) x v^n) dt, the
-//! Coriolis and gravity terms at mid-interval by one predictor-corrector pass. Position:
-//! trapezoidal latitude, longitude and height.
+//! (I - [zeta x] / 2) C_b^n(k-1) dv_rot + (g^n - (2 omega_ie^n + omega_en^n) x v^n) dt with
+//! gravity, Earth rate and transport rate at the mid-interval point and the Coriolis term at
+//! the mid-interval velocity. Position: trapezoidal latitude, longitude and height.
+//!
+//! The mid-interval point and velocity are extrapolated half a step with the start-of-step
+//! rates. Their O(dt^2) error enters only the Earth terms, which change by parts in 1e8 over a
+//! step, so this costs nothing in accuracy against a full predictor pass (the closure tests
+//! bound the whole mechanization to below 1 mm over 10 min). The Earth quantities of the start,
+//! middle and end of the step come from the start's by first-order updates that are exact to
+//! round-off ([`crate::earth::EarthPoint::moved`]), and the start's is the previous step's end
+//! ([`crate::state::EarthCache`]), so a step evaluates no trigonometric function, division or
+//! square root for the Earth model (but one step in 1024, which evaluates afresh).
 
 use super::Mechanization;
-use crate::earth::{earth_rate_n, geodetic_rate, gravity_n, transport_rate_n, Geodetic};
-use crate::frames::{skew, Nav, Vec3};
+use crate::earth::Geodetic;
+use crate::frames::{Nav, Vec3};
 use crate::imu::CompensatedIncrement;
 use crate::state::FullState;
 
@@ -16,63 +25,50 @@ use crate::state::FullState;
 #[derive(Clone, Copy, Debug, Default)]
 pub struct FullMechanization;
 
-impl FullMechanization {
-    fn advance(
-        state: &FullState,
-        r0: &nalgebra::Vector3<f64>,
-        inc: &CompensatedIncrement,
-        mid_pos: &Geodetic,
-        mid_v: &Vec3<Nav>,
-    ) -> FullState {
-        let dt = inc.dt;
-        let omega_ie = earth_rate_n(mid_pos.lat);
-        let omega_en = transport_rate_n(mid_pos, mid_v);
-        let zeta = (omega_ie + omega_en) * dt;
-        let dv_b = state.c_b_n * inc.dv;
-        let dv_sf = Vec3::<Nav>::from_vector(
-            (nalgebra::Matrix3::identity() - skew(&zeta.vector()) * 0.5) * dv_b.vector(),
-        );
-        let coriolis = (omega_ie * 2.0 + omega_en).cross(mid_v);
-        let v_new = state.v_n + dv_sf + (gravity_n(mid_pos) - coriolis) * dt;
-        let c_new = state
-            .c_b_n
-            .rotated_in_source(inc.phi.vector())
-            .rotated_target(zeta.vector())
-            .renormalized();
-        // trapezoid: rate at the start (r0, shared by predictor and corrector) and at the
-        // (predicted) end
-        let h1 = state.pos.height - 0.5 * dt * (state.v_n.z() + v_new.z());
-        let mut end = Geodetic::new(state.pos.lat + r0.x * dt, state.pos.lon + r0.y * dt, h1);
-        for _ in 0..2 {
-            let r1 = geodetic_rate(&end, &v_new);
-            end = Geodetic::new(
-                state.pos.lat + 0.5 * dt * (r0.x + r1.x),
-                state.pos.lon + 0.5 * dt * (r0.y + r1.y),
-                h1,
-            );
-        }
-        FullState {
-            t: inc.t,
-            pos: end,
-            v_n: v_new,
-            c_b_n: c_new,
-        }
-    }
-}
-
 impl Mechanization for FullMechanization {
     type State = FullState;
 
+    #[inline]
     fn step(&self, state: &mut FullState, inc: &CompensatedIncrement) {
-        // predictor with start-of-step Earth terms, corrector with their mid-interval values
-        let r0 = geodetic_rate(&state.pos, &state.v_n);
-        let predicted = Self::advance(state, &r0, inc, &state.pos, &state.v_n);
-        let mid_pos = Geodetic::new(
-            0.5 * (state.pos.lat + predicted.pos.lat),
-            0.5 * (state.pos.lon + predicted.pos.lon),
-            0.5 * (state.pos.height + predicted.pos.height),
+        let dt = inc.dt;
+        let v0 = state.v_n;
+        let h0 = state.pos.height;
+        let start = state.earth.take(&state.pos);
+        let r0 = start.geodetic_rate(&v0);
+        let mid = start.moved(0.5 * dt * r0.x, 0.5 * dt * r0.z);
+
+        let dv_n = state.c_b_n * inc.dv;
+        let g = mid.gravity_n();
+        let omega_ie = mid.earth_rate_n();
+        // predictor: the step's velocity change with the transport rate of the start velocity
+        let omega_en0 = mid.transport_rate_n(&v0);
+        let zeta0 = (omega_ie + omega_en0) * dt;
+        let coriolis0 = (omega_ie * 2.0 + omega_en0).cross(&v0);
+        let v_mid = v0 + (dv_n - zeta0.cross(&dv_n) * 0.5 + (g - coriolis0) * dt) * 0.5;
+        let omega_en = mid.transport_rate_n(&v_mid);
+        let zeta = (omega_ie + omega_en) * dt;
+        let dv_sf = dv_n - zeta.cross(&dv_n) * 0.5;
+        let coriolis = (omega_ie * 2.0 + omega_en).cross(&v_mid);
+        let v1: Vec3<Nav> = v0 + dv_sf + (g - coriolis) * dt;
+
+        state.c_b_n = state
+            .c_b_n
+            .rotated_in_source(inc.phi.vector())
+            .rotated_target(zeta.vector())
+            .renormalized_fast();
+
+        // trapezoid; the end rate at the end point predicted with the start rate (its radii
+        // differ from the trapezoid end's by parts in 1e15)
+        let h1 = h0 - 0.5 * dt * (v0.z() + v1.z());
+        let r1 = start.moved(dt * r0.x, h1 - h0).geodetic_rate(&v1);
+        let end = start.moved(0.5 * dt * (r0.x + r1.x), h1 - h0);
+        state.pos = Geodetic::new(
+            end.latitude().value(),
+            state.pos.lon + 0.5 * dt * (r0.y + r1.y),
+            end.height(),
         );
-        let mid_v = (state.v_n + predicted.v_n) * 0.5;
-        *state = Self::advance(state, &r0, inc, &mid_pos, &mid_v);
+        state.earth.keep(end);
+        state.v_n = v1;
+        state.t = inc.t;
     }
 }

@@ -12,6 +12,7 @@ pub struct PlanarMechanization;
 impl Mechanization for PlanarMechanization {
     type State = PlanarState;
 
+    #[inline]
     fn step(&self, state: &mut PlanarState, inc: &CompensatedIncrement) {
         let (s, c) = state.yaw.sin_cos();
         let (dx, dy) = (inc.dv.x(), inc.dv.y());
