@@ -29,6 +29,31 @@ fn simulator(c: &mut Criterion) {
     g.bench_function("truth+ideal IMU+errors+GT (auv-t10)", |b| {
         b.iter(|| black_box(sim::simulate(&scenario, 0).expect("simulates")))
     });
+    g.bench_function("rates only: truth+ideal IMU+errors+GT (auv-t10)", |b| {
+        b.iter(|| {
+            black_box(
+                sim::simulate_streams(&scenario, 0, sim::ImuStreams::Rates).expect("simulates"),
+            )
+        })
+    });
+    // the robot session: three IMUs share one truth on a flat Earth
+    let robot = sim::datasets::scenario("rosbot-circle").expect("built-in scenario");
+    g.throughput(Throughput::Elements(
+        (robot.intervals() + 1) as u64 * robot.imus().len() as u64,
+    ));
+    g.bench_function("truth+ideal IMU+errors+GT (rosbot-circle, 3 IMUs)", |b| {
+        b.iter(|| black_box(sim::simulate(&robot, 0).expect("simulates")))
+    });
+    g.bench_function(
+        "rates only: truth+ideal IMU+errors+GT (rosbot-circle, 3 IMUs)",
+        |b| {
+            b.iter(|| {
+                black_box(
+                    sim::simulate_streams(&robot, 0, sim::ImuStreams::Rates).expect("simulates"),
+                )
+            })
+        },
+    );
     let ideal = sim::simulate::simulate_ideal(&scenario).expect("simulates");
     let imu = &scenario.imus()[0];
     let rates = ideal.imus[0].rates.clone();

@@ -24,4 +24,4 @@ mod validate;
 
 pub use error::{Error, Result};
 pub use scenario::{Scenario, ScenarioSpec};
-pub use simulate::{simulate, ImuOutput, SimulationOutput};
+pub use simulate::{simulate, simulate_streams, ImuOutput, ImuStreams, SimulationOutput};

@@ -10,6 +10,7 @@ use crate::groundtruth::sparse_ground_truth;
 use crate::ideal::{imu_point_pose, Mounting};
 use crate::rng::{StreamKey, Term};
 use crate::scenario::Scenario;
+pub use crate::truth::ImuStreams;
 use crate::truth::{Kinematics, Truth, TruthRun};
 use crate::Result;
 use nav::{Geodetic, ImuIncrement, ImuSample, LocalFrame, Trajectory};
@@ -26,11 +27,11 @@ pub struct ImuOutput {
     pub rate_hz: f64,
     /// Error-free rate samples (IMU axes) at t_0..t_N.
     pub ideal_rates: Vec<ImuSample>,
-    /// Error-free increments over (t_{k-1}, t_k], k = 1..N.
+    /// Error-free increments over (t_{k-1}, t_k], k = 1..N (empty with [`ImuStreams::Rates`]).
     pub ideal_increments: Vec<ImuIncrement>,
     /// Measured rate samples.
     pub rates: Vec<ImuSample>,
-    /// Measured increments.
+    /// Measured increments (empty with [`ImuStreams::Rates`]).
     pub increments: Vec<ImuIncrement>,
 }
 
@@ -92,17 +93,42 @@ pub fn truth_of(scenario: &Scenario) -> Truth {
 /// # Errors
 /// As [`Truth::generate`].
 pub fn simulate_ideal(scenario: &Scenario) -> Result<TruthRun> {
-    let mounts: Vec<Mounting> = scenario.imus().iter().map(|i| i.mounting).collect();
-    truth_of(scenario).generate(scenario.imu_rate_hz(), scenario.intervals(), &mounts)
+    ideal_streams(scenario, ImuStreams::RatesAndIncrements)
 }
 
-/// Runs Monte Carlo run `run` of `scenario`. Deterministic: the same scenario and run give the
-/// same output bit for bit, on any number of threads.
+fn ideal_streams(scenario: &Scenario, streams: ImuStreams) -> Result<TruthRun> {
+    let mounts: Vec<Mounting> = scenario.imus().iter().map(|i| i.mounting).collect();
+    truth_of(scenario).generate(
+        scenario.imu_rate_hz(),
+        scenario.intervals(),
+        &mounts,
+        streams,
+    )
+}
+
+/// Runs Monte Carlo run `run` of `scenario` with both IMU streams (rate samples and
+/// increments). Deterministic: the same scenario and run give the same output bit for bit, on
+/// any number of threads.
 ///
 /// # Errors
 /// An error of the IMU error model (invalid input to it).
 pub fn simulate(scenario: &Scenario, run: u64) -> Result<SimulationOutput> {
-    let ideal = simulate_ideal(scenario)?;
+    simulate_streams(scenario, run, ImuStreams::RatesAndIncrements)
+}
+
+/// As [`simulate`], producing only the IMU streams `streams` asks for. Whatever it produces
+/// is bit for bit what [`simulate`] produces (the rate and the increment corruption are
+/// separate passes, each from the start of its keyed streams), so a consumer of rate samples
+/// only can skip the increments' cost.
+///
+/// # Errors
+/// As [`simulate`].
+pub fn simulate_streams(
+    scenario: &Scenario,
+    run: u64,
+    streams: ImuStreams,
+) -> Result<SimulationOutput> {
+    let ideal = ideal_streams(scenario, streams)?;
     let rate = scenario.imu_rate_hz();
     let seed = scenario.seed();
     let imus = scenario
@@ -113,7 +139,12 @@ pub fn simulate(scenario: &Scenario, run: u64) -> Result<SimulationOutput> {
         .map(|(i, (cfg, sig))| {
             let key = StreamKey::new(seed, run, i as u64, Term::AccelWhiteNoise);
             let rates = cfg.model.corrupt_rates(&sig.rates, rate, key)?;
-            let increments = cfg.model.corrupt_increments(&sig.increments, rate, key)?;
+            let increments = match streams {
+                ImuStreams::RatesAndIncrements => {
+                    cfg.model.corrupt_increments(&sig.increments, rate, key)?
+                }
+                ImuStreams::Rates => Vec::new(),
+            };
             Ok(ImuOutput {
                 name: cfg.name.clone(),
                 mounting: cfg.mounting,

@@ -108,3 +108,31 @@ fn imus_of_one_run_get_independent_noise() {
     // so the bound is doubled
     assert!(corr.abs() < 0.14, "correlation {corr}");
 }
+
+#[test]
+fn rates_only_simulation_gives_the_rates_of_the_full_one() {
+    // the experiments simulate rate samples only; they must be the very samples `simulate`
+    // writes, for the flat robot (IMUs with lever arms) and a full-Earth AUV mission
+    for name in ["rosbot-rect", "auv-t03"] {
+        let mut spec = sim::datasets::scenario(name)
+            .expect("built-in")
+            .resolved_spec()
+            .clone();
+        spec.duration_s = Some(20.0);
+        let s = sim::Scenario::from_spec(&spec, "<rates-only>").expect("valid");
+        let both = sim::simulate(&s, 3).expect("simulates");
+        let rates = sim::simulate_streams(&s, 3, sim::ImuStreams::Rates).expect("simulates");
+        assert_eq!(both.truth, rates.truth, "{name}: truth");
+        assert_eq!(both.gt, rates.gt, "{name}: ground truth");
+        for (a, b) in both.imus.iter().zip(&rates.imus) {
+            assert_eq!(
+                a.ideal_rates, b.ideal_rates,
+                "{name}/{}: ideal rates",
+                a.name
+            );
+            assert_eq!(a.rates, b.rates, "{name}/{}: measured rates", a.name);
+            assert!(!a.increments.is_empty(), "{name}: full run has increments");
+            assert!(b.increments.is_empty() && b.ideal_increments.is_empty());
+        }
+    }
+}

@@ -165,7 +165,8 @@ pub fn simulate_records(
     plane: ErrorPlane,
     wanted: &[(String, String)],
 ) -> Result<Vec<TrajectoryRecord>> {
-    let out = sim::simulate(scenario, run)
+    // the experiments navigate on rate samples only
+    let out = sim::simulate_streams(scenario, run, sim::ImuStreams::Rates)
         .with_context(|| format!("simulating {} (run {run})", scenario.name()))?;
     records_of(&out, scenario, plane, wanted)
 }

@@ -61,6 +61,16 @@ pub(crate) fn gm_allan_shape(x: f64) -> f64 {
     }
 }
 
+/// Whether step `h` can use the coefficients computed for step `cached`: equal up to the
+/// round-off of a difference of sample times (t_k - t_{k-1} with t_k = k / rate varies by
+/// parts in 1e12 from interval to interval). Over a relative change of 1e-9 every coefficient
+/// below changes by less than 1e-9 of its value, far inside any statistical test, and reusing
+/// them saves an `exp_m1` and a square root per sample.
+#[inline]
+fn same_step(cached: f64, h: f64) -> bool {
+    (h - cached).abs() <= 1e-9 * cached.abs()
+}
+
 /// Draws a vector of three independent standard normals (x, y, z order).
 pub(crate) fn normal3(rng: &mut ChaCha8Rng) -> Vec3<Body> {
     let x: f64 = rng.sample(StandardNormal);
@@ -174,7 +184,7 @@ impl GaussMarkovTriad {
             self.start();
             return self.state;
         }
-        if h != self.rate_step.0 {
+        if !same_step(self.rate_step.0, h) {
             let a = -(-h / self.t).exp_m1();
             self.rate_step = (h, 1.0 - a, self.sigma * (a * (2.0 - a)).sqrt());
         }
@@ -190,7 +200,7 @@ impl GaussMarkovTriad {
             self.start();
         }
         let step = match self.joint {
-            Some(s) if s.h == h => s,
+            Some(s) if same_step(s.h, h) => s,
             _ => {
                 let s = JointStep::gauss_markov(self.sigma, self.t, h);
                 self.joint = Some(s);
@@ -208,6 +218,7 @@ pub(crate) struct RandomWalkTriad {
     state: Vec3<Body>,
     rng: ChaCha8Rng,
     started: bool,
+    rate_step: (f64, f64), // (h, k sqrt(h)) cache
     joint: Option<JointStep>,
 }
 
@@ -218,6 +229,7 @@ impl RandomWalkTriad {
             state: Vec3::zeros(),
             rng,
             started: false,
+            rate_step: (f64::NAN, 0.0),
             joint: None,
         }
     }
@@ -229,14 +241,17 @@ impl RandomWalkTriad {
             self.started = true;
             return self.state;
         }
-        self.state += normal3(&mut self.rng) * (self.k * h.sqrt());
+        if !same_step(self.rate_step.0, h) {
+            self.rate_step = (h, self.k * h.sqrt());
+        }
+        self.state += normal3(&mut self.rng) * self.rate_step.1;
         self.state
     }
 
     /// The integral of the walk over the next step of length `h`.
     pub(crate) fn next_increment(&mut self, h: f64) -> Vec3<Body> {
         let step = match self.joint {
-            Some(s) if s.h == h => s,
+            Some(s) if same_step(s.h, h) => s,
             _ => {
                 let s = JointStep::random_walk(self.k, h);
                 self.joint = Some(s);
@@ -261,19 +276,30 @@ fn joint_advance(state: &mut Vec3<Body>, rng: &mut ChaCha8Rng, s: &JointStep) ->
 pub(crate) struct WhiteTriad {
     density: f64,
     rng: ChaCha8Rng,
+    sigma: (f64, f64), // (rate or step, sigma) cache
 }
 
 impl WhiteTriad {
     pub(crate) fn new(density: f64, rng: ChaCha8Rng) -> Self {
-        Self { density, rng }
+        Self {
+            density,
+            rng,
+            sigma: (f64::NAN, 0.0),
+        }
     }
     /// One rate sample at output rate `rate_hz`.
     pub(crate) fn next_sample(&mut self, rate_hz: f64) -> Vec3<Body> {
-        normal3(&mut self.rng) * (self.density * rate_hz.sqrt())
+        if self.sigma.0 != rate_hz {
+            self.sigma = (rate_hz, self.density * rate_hz.sqrt());
+        }
+        normal3(&mut self.rng) * self.sigma.1
     }
     /// The integral over a step of length `h`.
     pub(crate) fn next_increment(&mut self, h: f64) -> Vec3<Body> {
-        normal3(&mut self.rng) * (self.density * h.sqrt())
+        if !same_step(self.sigma.0, h) {
+            self.sigma = (h, self.density * h.sqrt());
+        }
+        normal3(&mut self.rng) * self.sigma.1
     }
 }
 

@@ -155,13 +155,27 @@ fn sin_cos(x: f64) -> (f64, f64) {
 }
 
 impl MotionState {
-    /// Velocity, acceleration, attitude and body rates of this state.
-    pub fn body_motion(&self) -> BodyMotion {
+    /// The unit direction of travel u = (cos pitch cos heading, cos pitch sin heading,
+    /// -sin pitch) and the sines and cosines it is made of.
+    #[inline]
+    fn direction(&self) -> (Vector3<f64>, (f64, f64), (f64, f64)) {
         let (sp, cp) = sin_cos(self.heading);
         let (st, ct) = sin_cos(self.pitch);
+        (Vector3::new(ct * cp, ct * sp, -st), (sp, cp), (st, ct))
+    }
+
+    /// Velocity v^n of this state [m/s] (bit for bit the `v_n` of [`Self::body_motion`], for
+    /// a fraction of its cost).
+    #[inline]
+    pub fn velocity_n(&self) -> Vector3<f64> {
+        self.direction().0 * self.speed
+    }
+
+    /// Velocity, acceleration, attitude and body rates of this state.
+    pub fn body_motion(&self) -> BodyMotion {
+        let (u, (sp, cp), (st, ct)) = self.direction();
         let (sr, cr) = sin_cos(self.roll);
         let s = self.speed;
-        let u = Vector3::new(ct * cp, ct * sp, -st);
         let u_theta = Vector3::new(-st * cp, -st * sp, -ct);
         let u_psi = Vector3::new(-ct * sp, ct * cp, 0.0);
         let v_n = u * s;
@@ -341,6 +355,11 @@ impl Motion {
     /// The body motion at `t` (see [`Self::state`] for `hint`).
     pub fn body_motion(&self, t: f64, hint: &mut usize) -> BodyMotion {
         self.state(t, hint).body_motion()
+    }
+
+    /// The velocity v^n at `t` [m/s] (see [`Self::state`] for `hint`).
+    pub fn velocity_n(&self, t: f64, hint: &mut usize) -> Vector3<f64> {
+        self.state(t, hint).velocity_n()
     }
 }
 

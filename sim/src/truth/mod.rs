@@ -18,7 +18,7 @@ use nav::{
     Body, Euler, Geodetic, ImuIncrement, ImuSample, LocalFrame, Nav, PoseSample, Rotation, Vec3,
 };
 use std::sync::OnceLock;
-use stepper::{Node, Pos, Stepper};
+use stepper::{Node, Pos, Sensors, Stepper};
 
 /// Longest integration step of the random-access evaluation [s].
 const RANDOM_ACCESS_STEP: f64 = 0.01;
@@ -74,6 +74,18 @@ pub struct IdealImu {
     pub increments: Vec<ImuIncrement>,
 }
 
+/// Which ideal IMU streams a truth pass produces.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ImuStreams {
+    /// Rate samples and increments.
+    #[default]
+    RatesAndIncrements,
+    /// Rate samples only (the increments are left empty; their quadrature, two thirds of
+    /// the sensor evaluations, is skipped). The rates are bit for bit those of
+    /// [`ImuStreams::RatesAndIncrements`].
+    Rates,
+}
+
 /// Truth at the IMU epochs and the ideal signals of each IMU.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct TruthRun {
@@ -125,7 +137,7 @@ impl Truth {
     /// Positions every second up to the motion's natural end, for random access.
     fn checkpoints(&self) -> &[(f64, Pos)] {
         self.checkpoints.get_or_init(|| {
-            let mut st = self.stepper(0.0, self.start_pos(), false, false);
+            let mut st = self.stepper(0.0, self.start_pos(), Sensors::Off, false);
             let mut cps = vec![(0.0, st.current().pos)];
             let mut acc = SensorNode::zeros();
             let n = (self.motion.natural_duration() / CHECKPOINT_SPACING).ceil() as usize;
@@ -165,7 +177,7 @@ impl Truth {
         }
     }
 
-    fn stepper(&self, t: f64, pos: Pos, sensors: bool, lever: bool) -> Stepper<'_> {
+    fn stepper(&self, t: f64, pos: Pos, sensors: Sensors, lever: bool) -> Stepper<'_> {
         Stepper::new(&self.motion, self.model, t, pos, sensors, lever)
     }
 
@@ -206,7 +218,7 @@ impl Truth {
         let cps = self.checkpoints();
         let i = ((t / CHECKPOINT_SPACING).floor() as usize).min(cps.len() - 1);
         let (t0, pos) = cps[i];
-        let mut st = self.stepper(t0, pos, false, false);
+        let mut st = self.stepper(t0, pos, Sensors::Off, false);
         let mut acc = SensorNode::zeros();
         let n = ((t - t0) / RANDOM_ACCESS_STEP).ceil() as usize;
         for j in 1..=n {
@@ -223,7 +235,8 @@ impl Truth {
     }
 
     /// One pass over the epochs t_k = k / `rate_hz`, k = 0..=`intervals`: the truth at every
-    /// epoch and the ideal rates and increments of an IMU at each mounting.
+    /// epoch and the ideal rates (and, as `streams` says, increments) of an IMU at each
+    /// mounting.
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] for a non-positive or non-finite rate.
@@ -232,6 +245,7 @@ impl Truth {
         rate_hz: f64,
         intervals: usize,
         mounts: &[Mounting],
+        streams: ImuStreams,
     ) -> Result<TruthRun> {
         if !(rate_hz.is_finite() && rate_hz > 0.0) {
             return Err(Error::InvalidParameter {
@@ -243,13 +257,19 @@ impl Truth {
         let lever = mounts.iter().any(|m| m.lever_arm_b.norm() > 0.0);
         let raw: Vec<_> = mounts.iter().map(Mounting::raw).collect();
         let mounts = &raw[..];
-        let mut st = self.stepper(0.0, self.start_pos(), true, lever);
+        let increments = streams == ImuStreams::RatesAndIncrements;
+        let sensors = if increments {
+            Sensors::SamplesAndIntegrals
+        } else {
+            Sensors::Samples
+        };
+        let mut st = self.stepper(0.0, self.start_pos(), sensors, lever);
         let mut kinematics = Vec::with_capacity(intervals + 1);
         let mut imus: Vec<IdealImu> = mounts
             .iter()
             .map(|_| IdealImu {
                 rates: Vec::with_capacity(intervals + 1),
-                increments: Vec::with_capacity(intervals),
+                increments: Vec::with_capacity(if increments { intervals } else { 0 }),
             })
             .collect();
         let push_rates = |imus: &mut Vec<IdealImu>, node: &Node| {
@@ -272,6 +292,9 @@ impl Truth {
             let node = st.current();
             kinematics.push(self.kinematics_of(node));
             push_rates(&mut imus, node);
+            if !increments {
+                continue;
+            }
             for (imu, m) in imus.iter_mut().zip(mounts) {
                 let (dv, dth) = to_imu(&acc, m);
                 imu.increments.push(ImuIncrement {

@@ -73,25 +73,36 @@ impl Node {
     }
 }
 
+/// Which sensor quantities a stepper evaluates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Sensors {
+    /// None: kinematics only.
+    Off,
+    /// At the interval ends only: the rate samples.
+    Samples,
+    /// At every quadrature node: the rate samples and their integrals over each interval.
+    SamplesAndIntegrals,
+}
+
 pub(crate) struct Stepper<'a> {
     motion: &'a Motion,
     gravity: f64,
     hint: usize,
     next_bp: usize,
     cur: Node,
-    sensors: bool,
+    sensors: Sensors,
     lever: bool,
 }
 
 impl<'a> Stepper<'a> {
     /// Starts at time `t` at position `pos` (whose variant must match `model`). `sensors`
-    /// switches the sensor nodes on, `lever` additionally the lever-arm matrices.
+    /// says which sensor nodes are evaluated, `lever` switches on the lever-arm matrices.
     pub fn new(
         motion: &'a Motion,
         model: EarthModel,
         t: f64,
         pos: Pos,
-        sensors: bool,
+        sensors: Sensors,
         lever: bool,
     ) -> Self {
         let gravity = match model {
@@ -105,7 +116,7 @@ impl<'a> Stepper<'a> {
             pos,
             sensor: SensorNode::zeros(),
         };
-        if sensors {
+        if sensors != Sensors::Off {
             cur.sensor = sensor_node(&bm, cur.env(gravity), lever);
         }
         let next_bp = motion
@@ -128,7 +139,7 @@ impl<'a> Stepper<'a> {
     }
 
     /// Advances to `t1` (> current time), adding the integral of the sensor node over the
-    /// interval to `acc` (when sensors are on).
+    /// interval to `acc` (with [`Sensors::SamplesAndIntegrals`]).
     pub fn advance(&mut self, t1: f64, acc: &mut SensorNode) {
         let bps = self.motion.breakpoints();
         while self.next_bp < bps.len() && bps[self.next_bp] < t1 - SPLIT_EPS {
@@ -147,13 +158,27 @@ impl<'a> Stepper<'a> {
     fn step(&mut self, b: f64, acc: &mut SensorNode) {
         let a = self.cur.bm.t;
         let h = b - a;
-        let bm1 = self.motion.body_motion(a + NODES[0] * h, &mut self.hint);
-        let bm2 = self.motion.body_motion(a + NODES[1] * h, &mut self.hint);
+        let (t1, t2) = (a + NODES[0] * h, a + NODES[1] * h);
+        // the interior nodes need the whole body motion only for the sensor integrals; the
+        // position quadrature needs their velocity
+        let interior = (self.sensors == Sensors::SamplesAndIntegrals).then(|| {
+            (
+                self.motion.body_motion(t1, &mut self.hint),
+                self.motion.body_motion(t2, &mut self.hint),
+            )
+        });
+        let (v1, v2) = match &interior {
+            Some((bm1, bm2)) => (bm1.v_n, bm2.v_n),
+            None => (
+                self.motion.velocity_n(t1, &mut self.hint),
+                self.motion.velocity_n(t2, &mut self.hint),
+            ),
+        };
         let bmb = self.motion.body_motion(b, &mut self.hint);
         let bma = &self.cur.bm;
         let pos = match self.cur.pos {
             Pos::Flat(p) => {
-                let dp = (bma.v_n + bmb.v_n) * W_END + (bm1.v_n + bm2.v_n) * W_MID;
+                let dp = (bma.v_n + bmb.v_n) * W_END + (v1 + v2) * W_MID;
                 Pos::Flat(p + dp * h)
             }
             Pos::Full {
@@ -162,8 +187,8 @@ impl<'a> Stepper<'a> {
                 h: ht,
                 terms: e,
             } => {
-                let rates = |bm: &BodyMotion| {
-                    let d = bm.t - a;
+                let rates = |t: f64, v_n: &Vector3<f64>| {
+                    let d = t - a;
                     let dn = bma.v_n.x * d + 0.5 * bma.a_n.x * d * d;
                     let dd = bma.v_n.z * d + 0.5 * bma.a_n.z * d * d;
                     let hj = ht - dd;
@@ -171,15 +196,15 @@ impl<'a> Stepper<'a> {
                     let k_m = 1.0 / (e.rm + e.drm * dlat + hj);
                     let k_n = 1.0 / (e.rn + e.drn * dlat + hj);
                     let cos = e.cos_lat - e.sin_lat * dlat;
-                    (bm.v_n.x * k_m, bm.v_n.y * k_n / cos)
+                    (v_n.x * k_m, v_n.y * k_n / cos)
                 };
                 let (la, oa) = (bma.v_n.x * e.k_m, bma.v_n.y * e.k_n / e.cos_lat);
-                let (l1, o1) = rates(&bm1);
-                let (l2, o2) = rates(&bm2);
-                let (lb, ob) = rates(&bmb);
+                let (l1, o1) = rates(t1, &v1);
+                let (l2, o2) = rates(t2, &v2);
+                let (lb, ob) = rates(b, &bmb.v_n);
                 let lat_b = lat + h * ((la + lb) * W_END + (l1 + l2) * W_MID);
                 let lon_b = lon + h * ((oa + ob) * W_END + (o1 + o2) * W_MID);
-                let vd = (bma.v_n.z + bmb.v_n.z) * W_END + (bm1.v_n.z + bm2.v_n.z) * W_MID;
+                let vd = (bma.v_n.z + bmb.v_n.z) * W_END + (v1.z + v2.z) * W_MID;
                 Pos::full(lat_b, lon_b, ht - h * vd)
             }
         };
@@ -188,22 +213,24 @@ impl<'a> Stepper<'a> {
             pos,
             sensor: SensorNode::zeros(),
         };
-        if self.sensors {
+        if self.sensors != Sensors::Off {
+            next.sensor = sensor_node(&bmb, next.env(self.gravity), self.lever);
+        }
+        if let Some((bm1, bm2)) = &interior {
             let (s1, s2) = match (&self.cur.pos, &next.pos) {
                 (Pos::Full { terms: ea, .. }, Pos::Full { terms: eb, .. }) => {
                     let e1 = EarthTerms::lerp(ea, eb, NODES[0]);
                     let e2 = EarthTerms::lerp(ea, eb, NODES[1]);
                     (
-                        sensor_node(&bm1, Env::Full(&e1), self.lever),
-                        sensor_node(&bm2, Env::Full(&e2), self.lever),
+                        sensor_node(bm1, Env::Full(&e1), self.lever),
+                        sensor_node(bm2, Env::Full(&e2), self.lever),
                     )
                 }
                 _ => (
-                    sensor_node(&bm1, Env::Flat(self.gravity), self.lever),
-                    sensor_node(&bm2, Env::Flat(self.gravity), self.lever),
+                    sensor_node(bm1, Env::Flat(self.gravity), self.lever),
+                    sensor_node(bm2, Env::Flat(self.gravity), self.lever),
                 ),
             };
-            next.sensor = sensor_node(&bmb, next.env(self.gravity), self.lever);
             acc.add_scaled(&self.cur.sensor, W_END * h);
             acc.add_scaled(&s1, W_MID * h);
             acc.add_scaled(&s2, W_MID * h);
