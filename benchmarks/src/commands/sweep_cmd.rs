@@ -129,17 +129,32 @@ fn pidr_config(base: &pidr::PidrConfig, run: &RunPoint) -> Result<pidr::PidrConf
     Ok(spec.check()?)
 }
 
-fn rows_of(method: &str, evals: &[Evaluation], n_test: usize) -> Vec<ResultRow> {
-    if evals.len() != n_test {
-        return Vec::new();
+/// The result rows of one method: the means over the test trajectories, and
+/// `failed_trajectories`, the number of test trajectories the method could not navigate (a
+/// MoRPI calibration without step peaks, an EKF that diverged). When any failed, the means are
+/// left out (a mean over the survivors would flatter the method) and only the count is kept,
+/// so the summary shows how often a method fails at each grid point instead of hiding it.
+fn rows_of(method: &str, evals: &[Evaluation], failed: usize) -> Vec<ResultRow> {
+    let mut rows = vec![ResultRow::new(method, "failed_trajectories", failed as f64)];
+    if failed > 0 || evals.is_empty() {
+        return rows;
     }
     let mean = |f: fn(&Evaluation) -> f64| evals.iter().map(f).sum::<f64>() / evals.len() as f64;
-    vec![
+    rows.extend([
         ResultRow::new(method, "prmse_m", mean(|e| e.prmse_m)),
         ResultRow::new(method, "mate_m", mean(|e| e.mate_m)),
         ResultRow::new(method, "fde_m", mean(|e| e.fde_m)),
         ResultRow::new(method, "tde_pct", mean(|e| e.tde_pct)),
-    ]
+    ]);
+    rows
+}
+
+/// The evaluations that succeeded and the number that failed.
+fn split_failures(results: Vec<Result<Evaluation>>) -> (Vec<Evaluation>, usize) {
+    let n = results.len();
+    let evals: Vec<Evaluation> = results.into_iter().filter_map(Result::ok).collect();
+    let failed = n - evals.len();
+    (evals, failed)
 }
 
 /// One sweep run: simulate, train what is needed, score every requested method.
@@ -151,32 +166,36 @@ pub fn run_point(base: &str, profile: &Profile, run: &RunPoint) -> Result<Vec<Re
     let cfg = profile.baselines;
     let mut rows = Vec::new();
     for m in &run.methods {
-        let evals: Vec<Evaluation> = match m.as_str() {
+        let (evals, failed): (Vec<Evaluation>, usize) = match m.as_str() {
             "ins" => {
                 let method = if base == "rosbot" {
                     Method::Ins2d
                 } else {
                     Method::Ins3d
                 };
-                test.iter()
+                let evals = test
+                    .iter()
                     .map(|r| run_baseline(&cfg, method, m, None, r))
-                    .collect::<Result<_>>()?
+                    .collect::<Result<_>>()?;
+                (evals, 0)
             }
             "morpi-a" | "morpi-g" => {
                 let method: Method = m.parse()?;
                 let refs: Vec<&TrajectoryRecord> = train.iter().collect();
                 match calibrate_morpi(&cfg, method, &refs) {
-                    Ok(c) => test
-                        .iter()
-                        .filter_map(|r| run_baseline(&cfg, method, m, Some(c.gain), r).ok())
-                        .collect(),
-                    Err(_) => Vec::new(),
+                    Ok(c) => split_failures(
+                        test.iter()
+                            .map(|r| run_baseline(&cfg, method, m, Some(c.gain), r))
+                            .collect(),
+                    ),
+                    Err(_) => (Vec::new(), test.len()),
                 }
             }
-            "ekf-nhc" => test
-                .iter()
-                .filter_map(|r| run_baseline(&cfg, Method::EkfNhc, m, None, r).ok())
-                .collect(),
+            "ekf-nhc" => split_failures(
+                test.iter()
+                    .map(|r| run_baseline(&cfg, Method::EkfNhc, m, None, r))
+                    .collect(),
+            ),
             "morpi-pinn" | "pidr" => {
                 let (kind, base_cfg) = if m == "pidr" {
                     (ModelKind::Pidr, &profile.pidr)
@@ -189,13 +208,15 @@ pub fn run_point(base: &str, profile: &Profile, run: &RunPoint) -> Result<Vec<Re
                     .map(|r| r.training_data())
                     .collect::<Result<Vec<_>>>()?;
                 let (model, _) = pidr::train(&config, kind, &data, |_| {})?;
-                test.iter()
+                let evals = test
+                    .iter()
                     .map(|r| run_model(&model, m, r))
-                    .collect::<Result<_>>()?
+                    .collect::<Result<_>>()?;
+                (evals, 0)
             }
             other => bail!("unknown method {other}"),
         };
-        rows.extend(rows_of(m, &evals, test.len()));
+        rows.extend(rows_of(m, &evals, failed));
     }
     Ok(rows)
 }
@@ -332,4 +353,45 @@ pub fn merge(args: MergeArgs) -> Result<()> {
         args.out.display()
     );
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn eval(prmse: f64) -> Evaluation {
+        Evaluation {
+            method: "MoRPI-A".into(),
+            trajectory: "R2".into(),
+            prmse_m: prmse,
+            mate_m: 2.0 * prmse,
+            fde_m: 3.0 * prmse,
+            tde_pct: 4.0 * prmse,
+            path_length_m: 38.0,
+            epochs: 10,
+            ate: Vec::new(),
+            track: Vec::new(),
+        }
+    }
+
+    fn metric(rows: &[ResultRow], name: &str) -> Option<f64> {
+        rows.iter().find(|r| r.metric == name).map(|r| r.value)
+    }
+
+    #[test]
+    fn a_run_without_failures_reports_the_means_and_a_zero_count() {
+        let rows = rows_of("morpi-a", &[eval(1.0), eval(3.0)], 0);
+        assert_eq!(metric(&rows, "failed_trajectories"), Some(0.0));
+        assert_eq!(metric(&rows, "prmse_m"), Some(2.0));
+        assert_eq!(metric(&rows, "tde_pct"), Some(8.0));
+    }
+
+    #[test]
+    fn a_failed_trajectory_is_counted_not_averaged_away() {
+        let rows = rows_of("morpi-a", &[eval(1.0), eval(3.0)], 2);
+        assert_eq!(metric(&rows, "failed_trajectories"), Some(2.0));
+        assert_eq!(metric(&rows, "prmse_m"), None);
+        let (ok, failed) = split_failures(vec![Ok(eval(1.0)), Err(anyhow::anyhow!("no peaks"))]);
+        assert_eq!((ok.len(), failed), (1, 1));
+    }
 }
