@@ -379,6 +379,24 @@ mod tests {
     }
 
     #[test]
+    fn the_example_sweep_specs_are_valid() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("sweeps");
+        let mut n = 0;
+        for entry in std::fs::read_dir(&dir).expect("benchmarks/sweeps exists") {
+            let path = entry.expect("readable").path();
+            if path.extension().is_some_and(|e| e == "toml") {
+                let file = SweepSpecFile::read(&path).expect("parses");
+                let spec = file
+                    .validate(&schema(), &path.display().to_string())
+                    .expect("valid");
+                assert!(spec.n_runs() > 0, "{}", path.display());
+                n += 1;
+            }
+        }
+        assert!(n >= 2, "found {n} example specs");
+    }
+
+    #[test]
     fn a_run_without_failures_reports_the_means_and_a_zero_count() {
         let rows = rows_of("morpi-a", &[eval(1.0), eval(3.0)], 0);
         assert_eq!(metric(&rows, "failed_trajectories"), Some(0.0));

@@ -10,8 +10,10 @@
 //! - `seed = u64_le(SHA-256("pidr-bench sweep seed v1\0" || master_seed_le || seed_index_le || canon)[..8])`
 //! - `key  = hex(SHA-256("pidr-bench sweep key v1\0" || seed_index_le || canon)[..8])`
 //!
-//! so a run's seed depends only on the master seed, its grid point and its seed index: never
-//! on the thread count, the shard or the order in which runs finish. Growing the seed list
+//! so a run's seed depends only on the master seed, its grid point and its seed index, never
+//! on the thread count, the shard or the order in which runs finish. With
+//! `common_random_numbers = true` the seed leaves `canon` out: the runs of one seed index
+//! share their seed at every grid point (common random numbers), while keys stay distinct. Growing the seed list
 //! (`seeds = [8, 9, ...]`) adds new independent runs and leaves the old ones unchanged. All
 //! methods of one run share its seed, so they see the same data.
 
@@ -26,6 +28,9 @@ use super::spec::SweepSpec;
 use super::value::ParamValue;
 
 const SEED_DOMAIN: &[u8] = b"pidr-bench sweep seed v1\0";
+/// The grid-point bytes of every run seed under common random numbers (no grid point's
+/// canonical form is empty: a grid-less spec's is `[]`).
+const COMMON_POINT: &[u8] = b"";
 const KEY_DOMAIN: &[u8] = b"pidr-bench sweep key v1\0";
 
 /// One run of a sweep: a grid point and a seed, evaluated with every method.
@@ -264,7 +269,11 @@ impl SweepSpec {
                     key,
                     params: params.clone(),
                     seed_index,
-                    seed: run_seed(self.master_seed, &canon, seed_index),
+                    seed: if self.common_random_numbers {
+                        run_seed(self.master_seed, COMMON_POINT, seed_index)
+                    } else {
+                        run_seed(self.master_seed, &canon, seed_index)
+                    },
                     methods: self.methods.clone(),
                 });
             }
@@ -348,6 +357,40 @@ mod tests {
             assert_eq!(run.index, i);
             assert_eq!(run.point, i / 2);
         }
+    }
+
+    #[test]
+    fn common_random_numbers_share_seeds_across_grid_points_only() {
+        let crn = |on: bool| {
+            let schema = SweepSchema::new(&["b"], &["m"]).with_param("a", ParamKind::int(0, 9));
+            let text = format!(
+                "name = \"t\"\nbase = \"b\"\nmethods = [\"m\"]\nseeds = 2\n\
+                 master_seed = 7\ncommon_random_numbers = {on}\n[grid]\na = [1, 2, 3]\n"
+            );
+            SweepSpec::from_toml_str(&text, "t", &schema).expect("valid spec")
+        };
+        // a sweep directory of one mode is never resumed in the other
+        assert_ne!(
+            crate::sweep::store::sweep_hash(&crn(true), ""),
+            crate::sweep::store::sweep_hash(&crn(false), "")
+        );
+        let (paired, independent) = (crn(true).plan().unwrap(), crn(false).plan().unwrap());
+        for seed_index in [0, 1] {
+            let seeds = |runs: &[RunPoint]| -> Vec<u64> {
+                runs.iter()
+                    .filter(|r| r.seed_index == seed_index)
+                    .map(|r| r.seed)
+                    .collect()
+            };
+            let p = seeds(&paired);
+            assert!(p.iter().all(|s| *s == p[0]), "one seed per seed index");
+            let i = seeds(&independent);
+            assert!(i[0] != i[1] && i[1] != i[2], "independent by default");
+        }
+        assert_ne!(paired[0].seed, paired[1].seed, "seed indices still differ");
+        // the keys (the run files) do not depend on the option
+        let keys = |runs: &[RunPoint]| runs.iter().map(|r| r.key.clone()).collect::<Vec<_>>();
+        assert_eq!(keys(&paired), keys(&independent));
     }
 
     #[test]

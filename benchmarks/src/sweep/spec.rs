@@ -7,6 +7,7 @@
 //! methods = ["ins", "pidr"]       # validated against SweepSchema::methods
 //! seeds = 8                       # or an explicit list of seed indices: [0, 1, 5]
 //! master_seed = 2024
+//! common_random_numbers = true    # optional: every grid point sees the same seeds
 //!
 //! [grid]                          # names validated against SweepSchema::params
 //! window_s = [0.5, 1, 2]
@@ -59,6 +60,12 @@ pub struct SweepSpecFile {
     pub seeds: toml::Value,
     /// Master seed every run seed derives from.
     pub master_seed: u64,
+    /// Common random numbers: when true a run's seed depends on its seed index only, so every
+    /// grid point sees the same noise realisations (paired comparisons along the grid, with
+    /// the realisation's variance cancelled); when false (the default) each grid point draws
+    /// its own.
+    #[serde(default)]
+    pub common_random_numbers: bool,
     /// Grid parameter name -> list of values; the runs are the cartesian product.
     #[serde(default)]
     pub grid: BTreeMap<String, Vec<toml::Value>>,
@@ -134,6 +141,7 @@ pub struct SweepSpec {
     pub(crate) methods: Vec<String>,
     pub(crate) seeds: Vec<u64>,
     pub(crate) master_seed: u64,
+    pub(crate) common_random_numbers: bool,
     pub(crate) grid: Vec<GridAxis>,
 }
 
@@ -179,6 +187,11 @@ impl SweepSpec {
     /// The master seed.
     pub fn master_seed(&self) -> u64 {
         self.master_seed
+    }
+
+    /// Whether every grid point shares the seeds (see [`SweepSpecFile::common_random_numbers`]).
+    pub fn common_random_numbers(&self) -> bool {
+        self.common_random_numbers
     }
 
     /// Grid axes, sorted by parameter name.
@@ -337,6 +350,7 @@ impl SweepSpecFile {
             methods: self.methods,
             seeds,
             master_seed: self.master_seed,
+            common_random_numbers: self.common_random_numbers,
             grid,
         })
     }

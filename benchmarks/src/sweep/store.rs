@@ -175,6 +175,9 @@ pub(crate) struct SpecRecord {
     methods: Vec<String>,
     seeds: Vec<u64>,
     master_seed: u64,
+    // left out when false, so the records (and hashes) of sweeps without it are unchanged
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    common_random_numbers: bool,
     grid: Vec<AxisRecord>,
 }
 
@@ -186,6 +189,7 @@ impl SpecRecord {
             methods: spec.methods.clone(),
             seeds: spec.seeds.clone(),
             master_seed: spec.master_seed,
+            common_random_numbers: spec.common_random_numbers,
             grid: spec
                 .grid
                 .iter()
@@ -225,6 +229,7 @@ impl SpecRecord {
             methods: self.methods.clone(),
             seeds: self.seeds.clone(),
             master_seed: self.master_seed,
+            common_random_numbers: self.common_random_numbers,
             grid,
         })
     }
