@@ -39,7 +39,7 @@ pub struct DriftInputs {
     pub gyro_noise_density: f64,
     /// Gyro bias, one axis [rad/s].
     pub gyro_bias: f64,
-    /// Initial (3D) or uncompensated (planar) tilt error d0 [rad].
+    /// Initial (3D) or uncompensated (planar) tilt error d0 \[rad\].
     pub tilt: f64,
     /// Initial velocity error dv0 [m/s].
     pub initial_velocity_error: f64,
@@ -69,12 +69,12 @@ pub struct DriftTerm {
     pub exponent: f64,
     /// Number of position axes the term acts on.
     pub axes: usize,
-    /// (t [s], sigma [m]) samples.
+    /// (t \[s\], sigma \[m\]) samples.
     pub curve: Vec<(f64, f64)>,
 }
 
 impl DriftTerm {
-    /// sigma(t) [m].
+    /// sigma(t) \[m\].
     pub fn sigma(&self, t: f64) -> f64 {
         self.coefficient * t.powf(self.exponent)
     }
@@ -82,7 +82,7 @@ impl DriftTerm {
     pub fn rms_factor(&self) -> f64 {
         1.0 / (2.0 * self.exponent + 1.0).sqrt()
     }
-    /// RMS of sigma(t) over [0, T] [m].
+    /// RMS of sigma(t) over [0, T] \[m\].
     pub fn rms_over(&self, duration: f64) -> f64 {
         self.sigma(duration) * self.rms_factor()
     }
@@ -93,7 +93,7 @@ impl DriftTerm {
 pub struct DriftReference {
     /// Model.
     pub model: DriftModel,
-    /// Duration T [s].
+    /// Duration T \[s\].
     pub duration: f64,
     /// The terms with a non-zero coefficient.
     pub terms: Vec<DriftTerm>,
@@ -238,12 +238,12 @@ impl DriftReference {
         self.terms.iter().find(|t| t.name == name)
     }
 
-    /// Final value of the per-axis total [m].
+    /// Final value of the per-axis total \[m\].
     pub fn final_per_axis(&self) -> f64 {
         self.total_per_axis.last().map_or(0.0, |p| p.1)
     }
 
-    /// RMS over [0, T] of the radial total [m] (the quantity to compare with PRMSE), by the
+    /// RMS over [0, T] of the radial total \[m\] (the quantity to compare with PRMSE), by the
     /// exact integral of the sum of squares: sqrt(sum_i axes_i (c_i T^n_i)^2 / (2 n_i + 1)).
     pub fn rms_radial(&self) -> f64 {
         self.terms

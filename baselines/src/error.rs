@@ -46,9 +46,9 @@ pub enum Error {
          exceeds {limit}"
     )]
     NotStationary {
-        /// Window start [s].
+        /// Window start \[s\].
         t_start: f64,
-        /// Window end [s].
+        /// Window end \[s\].
         t_end: f64,
         /// Which statistic failed (e.g. `accel std [m/s^2]`).
         quantity: String,
@@ -62,7 +62,7 @@ pub enum Error {
     NotPositiveDefinite {
         /// Which matrix (`P after update`, `innovation covariance S`, ...).
         matrix: String,
-        /// When [s].
+        /// When \[s\].
         t: f64,
     },
     /// A state, input or result became NaN or infinite.
@@ -70,7 +70,7 @@ pub enum Error {
     NonFinite {
         /// Which quantity.
         what: String,
-        /// When [s].
+        /// When \[s\].
         t: f64,
     },
     /// The estimate and the truth do not overlap in time, or a series is not time-ordered.

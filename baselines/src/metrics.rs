@@ -42,7 +42,7 @@ pub enum ErrorPlane {
 }
 
 impl ErrorPlane {
-    /// The norm of a position difference in this plane [m].
+    /// The norm of a position difference in this plane \[m\].
     pub fn norm(&self, d: &Vec3<Nav>) -> f64 {
         match self {
             ErrorPlane::Horizontal => d.x().hypot(d.y()),
@@ -54,21 +54,21 @@ impl ErrorPlane {
 /// The paper's metrics of one trajectory, with the per-epoch error series for plots.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TrajectoryMetrics {
-    /// Position root-mean-square error [m].
+    /// Position root-mean-square error \[m\].
     pub prmse: f64,
-    /// Mean absolute trajectory error [m].
+    /// Mean absolute trajectory error \[m\].
     pub mate: f64,
-    /// Final distance error (ATE at the last epoch) [m].
+    /// Final distance error (ATE at the last epoch) \[m\].
     pub fde: f64,
     /// Total distance error PRMSE / D * 100 [%] (by definition; see the module doc).
     pub tde_percent: f64,
-    /// Ground-truth path length D [m].
+    /// Ground-truth path length D \[m\].
     pub path_length: f64,
-    /// (t_i [s], ATE_i [m]) at every evaluated epoch.
+    /// (t_i \[s\], ATE_i \[m\]) at every evaluated epoch.
     pub series: Vec<(f64, f64)>,
 }
 
-/// Length of the polyline through the trajectory's positions in `plane` [m].
+/// Length of the polyline through the trajectory's positions in `plane` \[m\].
 pub fn polyline_length(truth: &[PoseSample], plane: ErrorPlane) -> f64 {
     truth
         .windows(2)

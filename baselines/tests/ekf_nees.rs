@@ -23,9 +23,9 @@ use sim::datasets;
 
 /// Monte Carlo runs (50 x 9 dof: the 99 % interval of the mean NEES is about +-17 %).
 const RUNS: u64 = 50;
-/// Duration [s].
+/// Duration \[s\].
 const DURATION_S: f64 = 60.0;
-/// Epochs at which the mean NEES is tested [s].
+/// Epochs at which the mean NEES is tested \[s\].
 const EPOCHS_S: [f64; 6] = [10.0, 20.0, 30.0, 40.0, 50.0, 60.0];
 /// Two-sided probability of the interval of the epoch-averaged mean NEES. The six epoch means
 /// are positively correlated (the same runs), so the average has at most the variance of one

@@ -11,9 +11,9 @@ use baselines::metrics::ErrorPlane;
 use nav::{Navigator, PoseSample};
 use sim::datasets;
 
-/// Increment input: final position error bound [m].
+/// Increment input: final position error bound \[m\].
 const INCREMENT_TOL_M: f64 = 1e-3;
-/// Rate input: final position error bound [m].
+/// Rate input: final position error bound \[m\].
 const RATE_TOL_M: f64 = 1e-2;
 
 fn final_error(est: &[PoseSample], truth: &[PoseSample], plane: ErrorPlane) -> f64 {

@@ -29,12 +29,12 @@ use sim::trajectory::{SegmentSpec, TrajectorySpec};
 
 /// Held-out distance error bound (the brief's acceptance level).
 const DISTANCE_TOL: f64 = 0.05;
-/// Base of the family: the built-in `snake` scenario's period [s], amplitude [deg], speed [m/s].
+/// Base of the family: the built-in `snake` scenario's period \[s\], amplitude \[deg\], speed [m/s].
 const BASE: (f64, f64, f64) = (3.5, 35.0, 0.8);
 /// Training seeds and held-out seeds (disjoint).
 const TRAIN_SEEDS: [u64; 3] = [101, 102, 103];
 const TEST_SEEDS: [u64; 2] = [201, 202];
-/// Held-out (period [s], amplitude [deg]) pairs; the speed follows the variant's relation.
+/// Held-out (period \[s\], amplitude \[deg\]) pairs; the speed follows the variant's relation.
 const HELD_OUT: [(f64, f64); 2] = [(3.2, 32.0), (3.8, 38.0)];
 
 struct Run {

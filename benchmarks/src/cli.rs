@@ -49,7 +49,7 @@ pub struct SimulateArgs {
     /// Output directory (must not exist, or be empty).
     #[arg(long, required_unless_present = "list")]
     pub out: Option<PathBuf>,
-    /// Also write the error-free IMU of each sensor (imu-<name>-ideal.csv).
+    /// Also write the error-free IMU of each sensor (`imu-<name>-ideal.csv`).
     #[arg(long)]
     pub ideal: bool,
     /// List the built-in scenarios, datasets and IMU presets and exit.

@@ -4,7 +4,7 @@ use nav::PoseSample;
 use std::fmt::Write;
 
 /// Formats poses in the TUM RGB-D trajectory format, one line per pose:
-/// `timestamp tx ty tz qx qy qz qw`, with (tx, ty, tz) = (north, east, down) [m] from the local
+/// `timestamp tx ty tz qx qy qz qw`, with (tx, ty, tz) = (north, east, down) \[m\] from the local
 /// origin and q the unit quaternion of C_b^n (body-to-NED). Tools such as `evo` read it; its APE
 /// RMSE without alignment equals our PRMSE.
 pub fn to_tum(poses: &[PoseSample]) -> String {

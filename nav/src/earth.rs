@@ -14,13 +14,13 @@ pub use point::{EarthPoint, Latitude};
 use crate::frames::{Ecef, Nav, Rotation, Vec3};
 use nalgebra::{Matrix3, Vector3};
 
-/// WGS-84 semi-major axis [m].
+/// WGS-84 semi-major axis \[m\].
 pub const SEMI_MAJOR_AXIS: f64 = 6_378_137.0;
 /// WGS-84 flattening.
 pub const FLATTENING: f64 = 1.0 / 298.257_223_563;
 /// WGS-84 first eccentricity squared.
 pub const ECCENTRICITY_SQ: f64 = FLATTENING * (2.0 - FLATTENING);
-/// WGS-84 semi-minor axis [m].
+/// WGS-84 semi-minor axis \[m\].
 pub const SEMI_MINOR_AXIS: f64 = SEMI_MAJOR_AXIS * (1.0 - FLATTENING);
 /// WGS-84 Earth rotation rate [rad/s].
 pub const EARTH_RATE: f64 = 7.292_115e-5;
@@ -31,19 +31,19 @@ pub const GRAVITY_EQUATOR: f64 = 9.780_325_335_9;
 /// Somigliana constant k.
 pub const SOMIGLIANA_K: f64 = 0.001_931_852_652_41;
 
-/// Geodetic position: latitude, longitude [rad] and height above the ellipsoid [m].
+/// Geodetic position: latitude, longitude \[rad\] and height above the ellipsoid \[m\].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Geodetic {
-    /// Geodetic latitude [rad].
+    /// Geodetic latitude \[rad\].
     pub lat: f64,
-    /// Longitude [rad].
+    /// Longitude \[rad\].
     pub lon: f64,
-    /// Height above the WGS-84 ellipsoid [m].
+    /// Height above the WGS-84 ellipsoid \[m\].
     pub height: f64,
 }
 
 impl Geodetic {
-    /// A geodetic position from latitude and longitude [rad] and height [m].
+    /// A geodetic position from latitude and longitude \[rad\] and height \[m\].
     pub fn new(lat: f64, lon: f64, height: f64) -> Self {
         Self { lat, lon, height }
     }
@@ -53,12 +53,12 @@ impl Geodetic {
     }
 }
 
-/// Meridian radius of curvature R_M (north-south) [m].
+/// Meridian radius of curvature R_M (north-south) \[m\].
 pub fn meridian_radius(lat: f64) -> f64 {
     Latitude::new(lat).meridian_radius()
 }
 
-/// Transverse (prime vertical) radius of curvature R_N (east-west) [m].
+/// Transverse (prime vertical) radius of curvature R_N (east-west) \[m\].
 pub fn transverse_radius(lat: f64) -> f64 {
     Latitude::new(lat).transverse_radius()
 }
@@ -89,7 +89,7 @@ pub fn geodetic_rate(pos: &Geodetic, v_n: &Vec3<Nav>) -> Vector3<f64> {
     EarthPoint::at(pos).geodetic_rate(v_n)
 }
 
-/// Geodetic to ECEF position [m].
+/// Geodetic to ECEF position \[m\].
 pub fn geodetic_to_ecef(pos: &Geodetic) -> Vec3<Ecef> {
     let rn = transverse_radius(pos.lat);
     let (sl, cl) = pos.lat.sin_cos();
@@ -166,11 +166,11 @@ impl LocalFrame {
     pub fn origin(&self) -> Geodetic {
         self.origin
     }
-    /// North/east/down offset [m] of `pos` from the origin.
+    /// North/east/down offset \[m\] of `pos` from the origin.
     pub fn to_ned(&self, pos: &Geodetic) -> Vec3<Nav> {
         self.c_e_n * (geodetic_to_ecef(pos) - self.origin_ecef)
     }
-    /// Geodetic position of a north/east/down offset [m] from the origin.
+    /// Geodetic position of a north/east/down offset \[m\] from the origin.
     pub fn to_geodetic(&self, ned: &Vec3<Nav>) -> Geodetic {
         ecef_to_geodetic(&(self.origin_ecef + self.c_e_n.inverse() * *ned))
     }

@@ -15,9 +15,9 @@ pub enum Error {
     NonMonotonicTime {
         /// Index of the offending sample.
         index: usize,
-        /// Its time stamp [s].
+        /// Its time stamp \[s\].
         t: f64,
-        /// The previous time stamp [s].
+        /// The previous time stamp \[s\].
         previous: f64,
     },
     /// A state or input became NaN or infinite.
@@ -25,7 +25,7 @@ pub enum Error {
     NonFinite {
         /// Which quantity.
         what: String,
-        /// When [s].
+        /// When \[s\].
         t: f64,
     },
     /// A parameter is outside its allowed range.

@@ -8,19 +8,19 @@ use crate::frames::{Body, Nav, Rotation};
 use nalgebra::UnitQuaternion;
 use std::f64::consts::PI;
 
-/// Roll, pitch, yaw [rad] (ZYX convention, body FRD relative to NED).
+/// Roll, pitch, yaw \[rad\] (ZYX convention, body FRD relative to NED).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Euler {
-    /// Rotation about body x [rad].
+    /// Rotation about body x \[rad\].
     pub roll: f64,
-    /// Rotation about the intermediate y axis [rad], in [-pi/2, pi/2].
+    /// Rotation about the intermediate y axis \[rad\], in [-pi/2, pi/2].
     pub pitch: f64,
-    /// Heading from north towards east [rad].
+    /// Heading from north towards east \[rad\].
     pub yaw: f64,
 }
 
 impl Euler {
-    /// Euler angles from roll, pitch, yaw [rad].
+    /// Euler angles from roll, pitch, yaw \[rad\].
     pub fn new(roll: f64, pitch: f64, yaw: f64) -> Self {
         Self { roll, pitch, yaw }
     }

@@ -219,7 +219,7 @@ impl<A: Frame, B: Frame> Rotation<A, B> {
     pub fn inverse(&self) -> Rotation<B, A> {
         Rotation::from_quaternion(self.q.inverse())
     }
-    /// Angle of the rotation taking `self` to `other` [rad].
+    /// Angle of the rotation taking `self` to `other` \[rad\].
     pub fn angle_to(&self, other: &Self) -> f64 {
         self.q.angle_to(&other.q)
     }

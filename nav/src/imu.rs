@@ -5,10 +5,10 @@ use crate::frames::{Body, Vec3};
 use nalgebra::Matrix3;
 
 /// One IMU epoch as sampled rates: specific force f_ib^b [m/s^2] and angular rate
-/// omega_ib^b [rad/s], both resolved in the body frame, at time `t` [s].
+/// omega_ib^b [rad/s], both resolved in the body frame, at time `t` \[s\].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ImuSample {
-    /// Time stamp [s].
+    /// Time stamp \[s\].
     pub t: f64,
     /// Specific force [m/s^2].
     pub f_b: Vec3<Body>,
@@ -16,16 +16,16 @@ pub struct ImuSample {
     pub w_b: Vec3<Body>,
 }
 
-/// One IMU interval as increments: delta-theta = integral of omega_ib^b [rad] and delta-v =
+/// One IMU interval as increments: delta-theta = integral of omega_ib^b \[rad\] and delta-v =
 /// integral of f_ib^b [m/s] over (t - dt, t], both in the body frame of each instant (the raw
 /// sensor integrals, with no coning or sculling compensation).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ImuIncrement {
-    /// End of the interval [s].
+    /// End of the interval \[s\].
     pub t: f64,
-    /// Interval length [s].
+    /// Interval length \[s\].
     pub dt: f64,
-    /// Integrated angular rate [rad].
+    /// Integrated angular rate \[rad\].
     pub dtheta: Vec3<Body>,
     /// Integrated specific force [m/s].
     pub dv: Vec3<Body>,
@@ -36,11 +36,11 @@ pub struct ImuIncrement {
 /// the body frame at the start of the interval (rotation and sculling corrected).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CompensatedIncrement {
-    /// End of the interval [s].
+    /// End of the interval \[s\].
     pub t: f64,
-    /// Interval length [s].
+    /// Interval length \[s\].
     pub dt: f64,
-    /// Rotation vector of body(end) relative to body(start) [rad].
+    /// Rotation vector of body(end) relative to body(start) \[rad\].
     pub phi: Vec3<Body>,
     /// Integral of C_{b(start)}^{b(t)} f dt, resolved in body(start) [m/s].
     pub dv: Vec3<Body>,

@@ -7,12 +7,12 @@ use crate::imu::ImuSample;
 use crate::Result;
 
 /// A pose and velocity at time `t`: the common currency of truth, sparse ground truth and
-/// navigation solutions. Position is north/east/down [m] from the dataset's local origin.
+/// navigation solutions. Position is north/east/down \[m\] from the dataset's local origin.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PoseSample {
-    /// Time [s].
+    /// Time \[s\].
     pub t: f64,
-    /// Position north, east, down from the local origin [m].
+    /// Position north, east, down from the local origin \[m\].
     pub p_n: Vec3<Nav>,
     /// Velocity north, east, down [m/s].
     pub v_n: Vec3<Nav>,

@@ -11,7 +11,7 @@
 
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 
-/// Largest angle [rad] for which the series forms are used (the first omitted term of each
+/// Largest angle \[rad\] for which the series forms are used (the first omitted term of each
 /// series is below 1e-17 relative there).
 pub const SERIES_MAX_ANGLE: f64 = 0.05;
 

@@ -8,7 +8,7 @@ use crate::navigator::PoseSample;
 /// State of the full (ellipsoidal Earth) mechanization.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FullState {
-    /// Time [s].
+    /// Time \[s\].
     pub t: f64,
     /// Geodetic position.
     pub pos: Geodetic,
@@ -75,7 +75,7 @@ impl PartialEq for EarthCache {
 }
 
 impl FullState {
-    /// A state at time `t` [s] with position, velocity and attitude.
+    /// A state at time `t` \[s\] with position, velocity and attitude.
     pub fn new(t: f64, pos: Geodetic, v_n: Vec3<Nav>, c_b_n: Rotation<Body, Nav>) -> Self {
         Self {
             t,
@@ -111,9 +111,9 @@ impl FullState {
 /// State of the local-level flat-Earth mechanization: position in a fixed NED frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LocalState {
-    /// Time [s].
+    /// Time \[s\].
     pub t: f64,
-    /// Position NED from the origin [m].
+    /// Position NED from the origin \[m\].
     pub p_n: Vec3<Nav>,
     /// Velocity NED [m/s].
     pub v_n: Vec3<Nav>,
@@ -146,17 +146,17 @@ impl LocalState {
 /// State of the planar mechanization: heading and horizontal position and velocity.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PlanarState {
-    /// Time [s].
+    /// Time \[s\].
     pub t: f64,
-    /// North position [m].
+    /// North position \[m\].
     pub north: f64,
-    /// East position [m].
+    /// East position \[m\].
     pub east: f64,
     /// North velocity [m/s].
     pub v_north: f64,
     /// East velocity [m/s].
     pub v_east: f64,
-    /// Heading [rad], not wrapped (continuous).
+    /// Heading \[rad\], not wrapped (continuous).
     pub yaw: f64,
 }
 

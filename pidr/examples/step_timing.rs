@@ -57,7 +57,7 @@ fn main() {
     }
 }
 
-/// User + system CPU time of this process (all threads) [s], from /proc/self/stat.
+/// User + system CPU time of this process (all threads) \[s\], from /proc/self/stat.
 fn cpu_seconds() -> f64 {
     let s = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
     let rest = s.rsplit(')').next().unwrap_or("");

@@ -4,7 +4,7 @@ use crate::error::{Error, Result};
 use nav::{ImuSample, PoseSample};
 
 /// Ground truth must sit on an IMU epoch: the nearest IMU time stamp may differ from the GT time
-/// stamp by at most this [s] (rounding of time stamps written to text; real-time offsets are
+/// stamp by at most this \[s\] (rounding of time stamps written to text; real-time offsets are
 /// the data provider's job).
 pub const GT_EPOCH_TOLERANCE_S: f64 = 1e-6;
 
@@ -92,7 +92,7 @@ impl TrajectoryData {
         Ok(out)
     }
 
-    /// Duration of the IMU stream [s].
+    /// Duration of the IMU stream \[s\].
     pub fn duration(&self) -> f64 {
         match (self.imu.first(), self.imu.last()) {
             (Some(a), Some(b)) => b.t - a.t,

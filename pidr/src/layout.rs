@@ -6,9 +6,9 @@
 //! | [`ModelKind::Pidr`] | t, f_x, f_y, f_z, w_x, w_y, w_z | N, E, D, v_N, v_E, v_D, roll, pitch, yaw |
 //! | [`ModelKind::MorpiPinn`] | t, f_x, f_y, w_z | N, E, yaw, v_N, v_E |
 //!
-//! `t` is the time since the trajectory's first IMU sample [s]; f [m/s^2] and w [rad/s] are the
+//! `t` is the time since the trajectory's first IMU sample \[s\]; f [m/s^2] and w [rad/s] are the
 //! IMU's body-frame specific force and angular rate; positions are metres from the local origin,
-//! Euler angles ZYX [rad]. Every column is normalised as (x - mean) / std with statistics of the
+//! Euler angles ZYX \[rad\]. Every column is normalised as (x - mean) / std with statistics of the
 //! training set only (angles after unwrapping each GT series), std floored at the `MIN_STD_*`
 //! constants so constant columns (depth of a ground robot) stay finite.
 //!
@@ -23,17 +23,17 @@ use candle_core::{DType, Device, Tensor};
 use nav::{Euler, ImuSample, PoseSample, Vec3};
 use serde::{Deserialize, Serialize};
 
-/// Floor of the time-column std [s].
+/// Floor of the time-column std \[s\].
 pub const MIN_STD_TIME_S: f64 = 1.0;
 /// Floor of a specific-force column std [m/s^2] (about 0.1 mg).
 pub const MIN_STD_SPECIFIC_FORCE: f64 = 1e-3;
 /// Floor of an angular-rate column std [rad/s] (about 20 deg/h).
 pub const MIN_STD_ANGULAR_RATE: f64 = 1e-4;
-/// Floor of a position column std [m].
+/// Floor of a position column std \[m\].
 pub const MIN_STD_POSITION_M: f64 = 1e-2;
 /// Floor of a velocity column std [m/s].
 pub const MIN_STD_VELOCITY: f64 = 1e-3;
-/// Floor of an Euler-angle column std [rad].
+/// Floor of an Euler-angle column std \[rad\].
 pub const MIN_STD_ANGLE: f64 = 1e-3;
 /// Floor of the velocity residual scale [m/s].
 pub const MIN_SCALE_VELOCITY: f64 = 1e-2;
@@ -56,11 +56,11 @@ pub enum ModelKind {
 /// Physical quantity of an output column.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Quantity {
-    /// Position [m].
+    /// Position \[m\].
     Position,
     /// Velocity [m/s].
     Velocity,
-    /// Euler angle [rad] (differences are wrapped).
+    /// Euler angle \[rad\] (differences are wrapped).
     Angle,
 }
 

@@ -22,7 +22,7 @@
 //! | `physics_fused` | the 3D physics loss as one CustomOp with a hand-written backward |
 //! | [`loss`] | data and physics losses, their weighted total |
 //! | [`optim`] | AdamW parameters, gradient clipping, ReduceLROnPlateau |
-//! | [`train`] | Algorithm 1: [`Trainer`], progress callback |
+//! | [`train`](mod@train) | Algorithm 1: [`Trainer`], progress callback |
 //! | [`record`] | the loss curve: per-epoch rows, stop reason |
 //! | [`model`] | [`TrainedModel`]: inference, `nav::Navigator`, checkpoints |
 //! | [`protocol`] | paper / unseen-path / aided splits |

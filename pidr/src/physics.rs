@@ -113,11 +113,11 @@ pub enum AttitudeRate {
 /// A navigation state and its time derivative, (n, 3) each, from any source.
 #[derive(Clone, Debug)]
 pub struct StateAndRates3d {
-    /// Position NED [m].
+    /// Position NED \[m\].
     pub p: Tensor,
     /// Velocity NED [m/s].
     pub v: Tensor,
-    /// Euler angles ZYX [rad].
+    /// Euler angles ZYX \[rad\].
     pub eta: Tensor,
     /// dp/dt [m/s].
     pub p_dot: Tensor,
@@ -186,11 +186,11 @@ pub fn residuals_3d(
 /// A planar state and its time derivative, from any source.
 #[derive(Clone, Debug)]
 pub struct StateAndRatesPlanar {
-    /// (n, 2) north, east [m] (not used by the residuals; kept for symmetry and checks).
+    /// (n, 2) north, east \[m\] (not used by the residuals; kept for symmetry and checks).
     pub p: Tensor,
     /// (n, 2) v_north, v_east [m/s].
     pub v: Tensor,
-    /// (n, 1) yaw [rad].
+    /// (n, 1) yaw \[rad\].
     pub yaw: Tensor,
     /// (n, 2) d(north, east)/dt.
     pub p_dot: Tensor,

@@ -20,7 +20,7 @@ use crate::train::{train, EpochRecord, TrainingReport};
 use nav::Trajectory;
 
 /// Two GT series show the same motion when their positions at common GT epochs differ by at
-/// most this RMS [m] (well above GT noise and lever arms of the simulated datasets, far below
+/// most this RMS \[m\] (well above GT noise and lever arms of the simulated datasets, far below
 /// the spacing of different paths).
 pub const SAME_MOTION_RMS_M: f64 = 1.0;
 /// ... and when at least this fraction of the test GT epochs have a training GT epoch at the
@@ -37,7 +37,7 @@ pub enum Protocol {
     /// Aided navigation: the network is also fitted to the test trajectories' own GT, thinned
     /// to one fix per `gt_interval_s`. Not dead reckoning; report it separately.
     Aided {
-        /// Interval between the GT fixes of a test trajectory used in training [s].
+        /// Interval between the GT fixes of a test trajectory used in training \[s\].
         gt_interval_s: f64,
     },
 }

@@ -17,7 +17,7 @@ pub struct EpochRecord {
     pub loss: LossValues,
     /// Mean global gradient norm before clipping.
     pub grad_norm: f64,
-    /// Wall time since the start of training [s].
+    /// Wall time since the start of training \[s\].
     pub elapsed_s: f64,
 }
 
@@ -63,7 +63,7 @@ pub enum StopReason {
     EpochBudget,
 }
 
-/// Outcome of [`Trainer::run`].
+/// Outcome of [`crate::Trainer::run`].
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct TrainingReport {
     /// One row per epoch.
@@ -72,7 +72,7 @@ pub struct TrainingReport {
     pub stop: StopReason,
     /// Optimisation steps taken.
     pub steps: u64,
-    /// Wall time [s].
+    /// Wall time \[s\].
     pub elapsed_s: f64,
 }
 

@@ -27,7 +27,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
-/// Fake-network error sigmas: position N, E, D [m], velocity [m/s], roll, pitch, yaw [rad].
+/// Fake-network error sigmas: position N, E, D \[m\], velocity [m/s], roll, pitch, yaw \[rad\].
 /// Chosen near what a trained PiDR reaches on the robot data (tens of cm, a few cm/s, about
 /// a degree), not tuned.
 const SIGMA: [f64; 9] = [
@@ -41,7 +41,7 @@ const SIGMA: [f64; 9] = [
     0.5 * nav::units::DEG,
     2.0 * nav::units::DEG,
 ];
-/// GT / update interval of the snake scenario (5 Hz) [s].
+/// GT / update interval of the snake scenario (5 Hz) \[s\].
 const GT_INTERVAL_S: f64 = 0.2;
 /// Seed of the fake network's errors.
 const FAKE_SEED: u64 = 7;
@@ -93,7 +93,7 @@ fn white_fake(truth: &[PoseSample], seed: u64) -> Trajectory {
 }
 
 /// Truth plus first-order Gauss-Markov errors with the same marginal sigma and correlation time
-/// `tau` [s] (what a smooth network's error looks like: slowly varying).
+/// `tau` \[s\] (what a smooth network's error looks like: slowly varying).
 fn correlated_fake(truth: &[PoseSample], tau: f64, seed: u64) -> Trajectory {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut e: [f64; 9] = std::array::from_fn(|i| {

@@ -59,7 +59,7 @@ pub enum NoiseType {
 /// One point of an Allan-deviation curve.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AllanPoint {
-    /// Cluster time [s].
+    /// Cluster time \[s\].
     pub tau: f64,
     /// Cluster size (samples).
     pub m: usize,

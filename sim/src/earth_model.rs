@@ -49,9 +49,9 @@ pub(crate) struct EarthTerms {
     pub sin_lat: f64,
     pub cos_lat: f64,
     pub tan_lat: f64,
-    /// Meridian radius R_M [m].
+    /// Meridian radius R_M \[m\].
     pub rm: f64,
-    /// Transverse radius R_N [m].
+    /// Transverse radius R_N \[m\].
     pub rn: f64,
     /// dR_M / dlat [m/rad].
     pub drm: f64,
@@ -72,7 +72,7 @@ pub(crate) struct EarthTerms {
 }
 
 impl EarthTerms {
-    /// The terms at latitude `lat` [rad] and height `h` [m] (one `sin_cos` and one `sqrt`;
+    /// The terms at latitude `lat` \[rad\] and height `h` \[m\] (one `sin_cos` and one `sqrt`;
     /// the values equal `nav::earth`'s radii, normal gravity and Earth rate to round-off).
     pub fn at(lat: f64, h: f64) -> Self {
         let (s, c) = lat.sin_cos();

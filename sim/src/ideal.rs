@@ -24,7 +24,7 @@ use nav::{Body, Geodetic, Imu, LocalFrame, Nav, PoseSample, Rotation, Vec3};
 /// Where and how an IMU is mounted on the body.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Mounting {
-    /// Lever arm from the body reference point to the IMU, body axes [m].
+    /// Lever arm from the body reference point to the IMU, body axes \[m\].
     pub lever_arm_b: Vec3<Body>,
     /// Rotation from IMU axes to body axes, C_imu^b.
     pub c_imu_b: Rotation<Imu, Body>,
@@ -44,8 +44,8 @@ impl Mounting {
             c_imu_b: Rotation::identity(),
         }
     }
-    /// From a lever arm [m] and mounting Euler angles (roll, pitch, yaw of the IMU axes relative
-    /// to the body axes, ZYX convention) [rad].
+    /// From a lever arm \[m\] and mounting Euler angles (roll, pitch, yaw of the IMU axes relative
+    /// to the body axes, ZYX convention) \[rad\].
     pub fn new(lever_arm_b: Vec3<Body>, roll: f64, pitch: f64, yaw: f64) -> Self {
         Self {
             lever_arm_b,

@@ -54,7 +54,7 @@ pub struct Preset {
     pub name: String,
     /// Sensor grade (`consumer`/`industrial`, `tactical`, `navigation`).
     pub grade: String,
-    /// Output rate [Hz].
+    /// Output rate \[Hz\].
     pub rate_hz: f64,
     /// One-line description.
     #[serde(default)]

@@ -23,7 +23,7 @@ pub struct ImuOutput {
     pub name: String,
     /// Lever arm and mounting rotation.
     pub mounting: Mounting,
-    /// Output rate [Hz].
+    /// Output rate \[Hz\].
     pub rate_hz: f64,
     /// Error-free rate samples (IMU axes) at t_0..t_N.
     pub ideal_rates: Vec<ImuSample>,

@@ -37,12 +37,12 @@ use sim::scenario::EarthModelKind;
 use sim::simulate::simulate_ideal;
 use sim::Scenario;
 
-/// Position error bound with increment output [m] (the acceptance bound).
+/// Position error bound with increment output \[m\] (the acceptance bound).
 const INCREMENT_BOUND_M: f64 = 1e-3;
-/// Position error bound with rate output [m] (the acceptance bound).
+/// Position error bound with rate output \[m\] (the acceptance bound).
 const RATE_BOUND_M: f64 = 1e-2;
 
-/// Max position errors of one IMU over a run [m].
+/// Max position errors of one IMU over a run \[m\].
 #[derive(Debug)]
 struct Closure {
     imu: String,

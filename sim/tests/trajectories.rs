@@ -3,7 +3,7 @@
 use sim::simulate::simulate_ideal;
 use sim::Scenario;
 
-/// Quadrature and round-off level of positions integrated over minutes [m].
+/// Quadrature and round-off level of positions integrated over minutes \[m\].
 const POS_TOL_M: f64 = 1e-8;
 
 fn flat(body: &str) -> Scenario {

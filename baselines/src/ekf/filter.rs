@@ -151,7 +151,7 @@ impl ErrorStateEkf {
         self.nominal.pose()
     }
 
-    /// Time of the estimate [s].
+    /// Time of the estimate \[s\].
     pub fn t(&self) -> f64 {
         self.nominal.t()
     }

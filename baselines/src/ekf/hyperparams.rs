@@ -72,11 +72,11 @@ pub struct NoiseSpec {
     pub accel_noise_density_ug_per_sqrt_hz: f64,
     /// Gyro white-noise density [deg/s/sqrt(Hz)].
     pub gyro_noise_density_deg_per_s_per_sqrt_hz: f64,
-    /// Accelerometer bias instability (Allan floor) [mg].
+    /// Accelerometer bias instability (Allan floor) \[mg\].
     pub accel_bias_instability_mg: f64,
     /// Gyro bias instability (Allan floor) [deg/h].
     pub gyro_bias_instability_deg_per_h: f64,
-    /// Correlation time of the bias-instability process [s].
+    /// Correlation time of the bias-instability process \[s\].
     pub bias_correlation_time_s: f64,
 }
 
@@ -96,15 +96,15 @@ impl Default for NoiseSpec {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct InitialSpec {
-    /// Position [m].
+    /// Position \[m\].
     pub position_m: f64,
     /// Velocity [m/s].
     pub velocity_mps: f64,
-    /// Roll and pitch [deg].
+    /// Roll and pitch \[deg\].
     pub roll_pitch_deg: f64,
-    /// Yaw [deg].
+    /// Yaw \[deg\].
     pub yaw_deg: f64,
-    /// Accelerometer turn-on bias [mg].
+    /// Accelerometer turn-on bias \[mg\].
     pub accel_bias_mg: f64,
     /// Gyro turn-on bias [deg/h].
     pub gyro_bias_deg_per_h: f64,
@@ -131,11 +131,11 @@ pub struct FilterSpec {
     pub mechanization: MechanizationKind,
     /// Order of the transition-matrix expansion (1 or 2).
     pub discretisation_order: u32,
-    /// Fallback local origin latitude [deg].
+    /// Fallback local origin latitude \[deg\].
     pub origin_lat_deg: f64,
-    /// Fallback local origin longitude [deg].
+    /// Fallback local origin longitude \[deg\].
     pub origin_lon_deg: f64,
-    /// Fallback local origin height [m].
+    /// Fallback local origin height \[m\].
     pub origin_height_m: f64,
     /// IMU noise.
     pub noise: NoiseSpec,
@@ -175,7 +175,7 @@ pub struct FilterParams {
     pub accel_bias_psd: f64,
     /// Gyro bias random-walk spectral density [(rad/s)^2/s].
     pub gyro_bias_psd: f64,
-    /// Initial sigmas: position [m], velocity [m/s], roll/pitch [rad], yaw [rad],
+    /// Initial sigmas: position \[m\], velocity [m/s], roll/pitch \[rad\], yaw \[rad\],
     /// accelerometer bias [m/s^2], gyro bias [rad/s].
     pub initial_sigma: InitialSigma,
 }
@@ -183,13 +183,13 @@ pub struct FilterParams {
 /// Initial 1-sigma uncertainty in SI units.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct InitialSigma {
-    /// Position [m].
+    /// Position \[m\].
     pub position: f64,
     /// Velocity [m/s].
     pub velocity: f64,
-    /// Roll and pitch (north and east attitude error) [rad].
+    /// Roll and pitch (north and east attitude error) \[rad\].
     pub tilt: f64,
-    /// Yaw (down attitude error) [rad].
+    /// Yaw (down attitude error) \[rad\].
     pub yaw: f64,
     /// Accelerometer bias [m/s^2].
     pub accel_bias: f64,
@@ -276,7 +276,7 @@ pub struct NhcSpec {
     pub lateral_sigma_mps: f64,
     /// Sigma of the zero vertical body velocity [m/s].
     pub vertical_sigma_mps: f64,
-    /// Interval between NHC updates [s]; 0 updates at every IMU sample.
+    /// Interval between NHC updates \[s\]; 0 updates at every IMU sample.
     pub interval_s: f64,
 }
 
@@ -298,7 +298,7 @@ pub struct ZuptSpec {
     pub enabled: bool,
     /// Sigma of the zero-velocity pseudo-measurement per axis [m/s].
     pub sigma_mps: f64,
-    /// Length of the causal stop-detection window [s].
+    /// Length of the causal stop-detection window \[s\].
     pub window_s: f64,
     /// Largest per-axis specific-force standard deviation at a stop [m/s^2].
     pub max_accel_std_mps2: f64,
@@ -312,7 +312,7 @@ pub struct ZuptSpec {
     /// for the full mechanization, plus the bias estimate) [rad/s].
     pub max_rate_residual_rad_per_s: f64,
     /// Length of the short window whose mean ends a stop when it leaves the stop's
-    /// reference [s].
+    /// reference \[s\].
     pub onset_window_s: f64,
     /// Largest norm of the short-window mean specific force minus the stop reference [m/s^2].
     pub onset_accel_mps2: f64,
@@ -378,7 +378,7 @@ pub struct NhcParams {
     pub lateral_sigma: f64,
     /// Vertical sigma [m/s].
     pub vertical_sigma: f64,
-    /// Update interval [s] (0: every sample).
+    /// Update interval \[s\] (0: every sample).
     pub interval: f64,
 }
 
@@ -387,7 +387,7 @@ pub struct NhcParams {
 pub struct ZuptParams {
     /// Sigma per axis [m/s].
     pub sigma: f64,
-    /// Window length [s].
+    /// Window length \[s\].
     pub window: f64,
     /// Spread limits of the long window.
     pub spread: StationarityThresholds,
@@ -395,7 +395,7 @@ pub struct ZuptParams {
     pub start_probability: f64,
     /// Largest norm of the window-mean rate minus the rate expected at rest [rad/s].
     pub max_rate_residual: f64,
-    /// Short onset window [s].
+    /// Short onset window \[s\].
     pub onset_window: f64,
     /// Onset threshold on the specific force [m/s^2].
     pub onset_accel: f64,

@@ -100,7 +100,7 @@ impl MeasurementModel<3> for ZeroVelocity {
 /// A position fix in the local NED frame with an arbitrary covariance.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PositionMeasurement {
-    /// Measured position NED [m].
+    /// Measured position NED \[m\].
     pub p_n: Vec3<Nav>,
     /// Covariance [m^2].
     pub r: Matrix3<f64>,
@@ -127,13 +127,13 @@ impl MeasurementModel<3> for PositionMeasurement {
 /// 9x9 covariance and a slot for the attitude mapping matrix.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PvaMeasurement {
-    /// Measured position NED [m].
+    /// Measured position NED \[m\].
     pub p_n: Vec3<Nav>,
     /// Measured velocity NED [m/s].
     pub v_n: Vec3<Nav>,
-    /// Measured roll, pitch, yaw [rad].
+    /// Measured roll, pitch, yaw \[rad\].
     pub euler: Euler,
-    /// Covariance of (p, v, eta) [SI].
+    /// Covariance of (p, v, eta) \[SI\].
     pub r: SMatrix<f64, 9, 9>,
     /// Map from the attitude error psi to Euler-angle errors; `None` uses
     /// [`super::h_eta`] at the nominal attitude.

@@ -25,9 +25,9 @@
 //!
 //! | block | states | quantity |
 //! |---|---|---|
-//! | [`POS`] | 0..3 | position error north, east, down [m] |
+//! | [`POS`] | 0..3 | position error north, east, down \[m\] |
 //! | [`VEL`] | 3..6 | velocity error NED [m/s] |
-//! | [`ATT`] | 6..9 | attitude error psi, navigation frame [rad] |
+//! | [`ATT`] | 6..9 | attitude error psi, navigation frame \[rad\] |
 //! | [`BA`] | 9..12 | accelerometer bias error [m/s^2] |
 //! | [`BG`] | 12..15 | gyro bias error [rad/s] |
 //!

@@ -11,11 +11,11 @@ use nav::{Body, CompensatedIncrement, Geodetic, LocalFrame, Nav, PoseSample, Rot
 
 /// Number of error states.
 pub const N: usize = 15;
-/// Position error delta p^n (north, east, down) [m]: states 0..3.
+/// Position error delta p^n (north, east, down) \[m\]: states 0..3.
 pub const POS: usize = 0;
 /// Velocity error delta v^n [m/s]: states 3..6.
 pub const VEL: usize = 3;
-/// Attitude error psi^n [rad]: states 6..9 (see the convention in [`super`]).
+/// Attitude error psi^n \[rad\]: states 6..9 (see the convention in [`super`]).
 pub const ATT: usize = 6;
 /// Accelerometer bias error [m/s^2]: states 9..12.
 pub const BA: usize = 9;
@@ -87,7 +87,7 @@ impl Nominal {
         matches!(self.core, Core::Full { .. })
     }
 
-    /// Time [s].
+    /// Time \[s\].
     pub fn t(&self) -> f64 {
         match &self.core {
             Core::Full { state, .. } => state.t,

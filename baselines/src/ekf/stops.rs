@@ -39,7 +39,7 @@ pub struct StopDetector {
 }
 
 impl StopDetector {
-    /// A detector over `imu` sampled at `fs` [Hz], for a filter with accelerometer noise
+    /// A detector over `imu` sampled at `fs` \[Hz\], for a filter with accelerometer noise
     /// density `accel_noise_density` [m/s^2/sqrt(Hz)].
     ///
     /// # Errors

@@ -39,7 +39,7 @@ pub enum StationarityMode {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct CalibrationSpec {
-    /// Length of the leading window [s]; 0 switches calibration off.
+    /// Length of the leading window \[s\]; 0 switches calibration off.
     pub window_s: f64,
     /// How stationarity of the window is established.
     pub stationarity: StationarityMode,
@@ -68,7 +68,7 @@ impl Default for CalibrationSpec {
 /// Validated bias calibration settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CalibrationParams {
-    /// Window length [s] (> 0).
+    /// Window length \[s\] (> 0).
     pub window: f64,
     /// Stationarity handling.
     pub mode: StationarityMode,
@@ -157,11 +157,11 @@ pub enum MechanizationKind {
 pub struct Ins3dSpec {
     /// Mechanization.
     pub mechanization: MechanizationKind,
-    /// Local origin latitude [deg], used when the initial pose has no geodetic position.
+    /// Local origin latitude \[deg\], used when the initial pose has no geodetic position.
     pub origin_lat_deg: f64,
-    /// Local origin longitude [deg].
+    /// Local origin longitude \[deg\].
     pub origin_lon_deg: f64,
-    /// Local origin height above the ellipsoid [m].
+    /// Local origin height above the ellipsoid \[m\].
     pub origin_height_m: f64,
     /// Optional bias calibration.
     pub calibration: CalibrationSpec,

@@ -32,17 +32,17 @@ pub struct SegmentBounds {
 /// A navigated segment.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MorpiSegment {
-    /// Start time [s].
+    /// Start time \[s\].
     pub t_start: f64,
-    /// End time [s].
+    /// End time \[s\].
     pub t_end: f64,
-    /// Length d_j = k (max - min)^(1/4) [m].
+    /// Length d_j = k (max - min)^(1/4) \[m\].
     pub length: f64,
-    /// Heading psi_j [rad].
+    /// Heading psi_j \[rad\].
     pub heading: f64,
 }
 
-/// Sample rate of a stream from its median interval [Hz].
+/// Sample rate of a stream from its median interval \[Hz\].
 ///
 /// # Errors
 /// [`Error::InsufficientData`] for fewer than two samples.
@@ -151,7 +151,7 @@ impl Morpi {
         &self.last_segments
     }
 
-    /// The last run's segment-end epochs [s] (empty before the first run).
+    /// The last run's segment-end epochs \[s\] (empty before the first run).
     pub fn segment_end_epochs(&self) -> Vec<f64> {
         self.last_segments.iter().map(|g| g.t_end).collect()
     }

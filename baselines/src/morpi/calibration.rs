@@ -37,7 +37,7 @@ impl MorpiCalibration {
         Self::fit_with_lengths(params, &with_lengths)
     }
 
-    /// Fits the gain on `training` pairs of (IMU stream, ground-truth path length D_i [m]).
+    /// Fits the gain on `training` pairs of (IMU stream, ground-truth path length D_i \[m\]).
     ///
     /// # Errors
     /// [`Error::InsufficientData`] for no trajectories; [`Error::Calibration`] naming the

@@ -18,7 +18,7 @@ pub fn integrate_attitude(imu: &[ImuSample], c0: Rotation<Body, Nav>) -> Vec<Rot
     out
 }
 
-/// Heading (yaw) of each attitude [rad], wrapped to (-pi, pi].
+/// Heading (yaw) of each attitude \[rad\], wrapped to (-pi, pi].
 pub fn yaw_series(attitude: &[Rotation<Body, Nav>]) -> Vec<f64> {
     attitude
         .iter()
@@ -26,7 +26,7 @@ pub fn yaw_series(attitude: &[Rotation<Body, Nav>]) -> Vec<f64> {
         .collect()
 }
 
-/// Circular mean of angles [rad]: atan2(mean sin, mean cos).
+/// Circular mean of angles \[rad\]: atan2(mean sin, mean cos).
 pub fn circular_mean(angles: &[f64]) -> f64 {
     let (s, c) = angles
         .iter()

@@ -75,9 +75,9 @@ pub enum HeadingSpec {
 pub enum HeadingMode {
     /// Circular mean over the segment.
     CircularMean,
-    /// Straight-route prior with the given turn threshold [rad].
+    /// Straight-route prior with the given turn threshold \[rad\].
     StraightRoute {
-        /// Accumulated heading change that counts as a turn [rad].
+        /// Accumulated heading change that counts as a turn \[rad\].
         turn_threshold: f64,
     },
 }
@@ -86,17 +86,17 @@ pub enum HeadingMode {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct MorpiASpec {
-    /// Minimum spacing between peaks [s].
+    /// Minimum spacing between peaks \[s\].
     pub min_peak_spacing_s: f64,
     /// Minimum prominence of an f_y peak [m/s^2].
     pub min_prominence_mps2: f64,
-    /// Minimum width at the full base [s]; absent: no width threshold.
+    /// Minimum width at the full base \[s\]; absent: no width threshold.
     pub min_width_s: Option<f64>,
     /// Minimum height of an f_y peak [m/s^2]; absent: no height threshold.
     pub min_height_mps2: Option<f64>,
     /// Heading mode.
     pub heading: HeadingSpec,
-    /// Turn threshold of the straight-route prior [deg].
+    /// Turn threshold of the straight-route prior \[deg\].
     pub turn_threshold_deg: f64,
     /// Segment-length gain k [m / (m/s^2)^(1/4)]; absent: calibrate on training data.
     pub gain: Option<f64>,
@@ -120,17 +120,17 @@ impl Default for MorpiASpec {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct MorpiGSpec {
-    /// Minimum spacing between peaks [s].
+    /// Minimum spacing between peaks \[s\].
     pub min_peak_spacing_s: f64,
     /// Minimum prominence of a w_z peak [rad/s].
     pub min_prominence_rad_per_s: f64,
-    /// Minimum width at the full base [s]; absent: no width threshold.
+    /// Minimum width at the full base \[s\]; absent: no width threshold.
     pub min_width_s: Option<f64>,
     /// Minimum height of a w_z peak [rad/s]; absent: no height threshold.
     pub min_height_rad_per_s: Option<f64>,
     /// Heading mode.
     pub heading: HeadingSpec,
-    /// Turn threshold of the straight-route prior [deg].
+    /// Turn threshold of the straight-route prior \[deg\].
     pub turn_threshold_deg: f64,
     /// Segment-length gain k [m / (rad/s)^(1/4)]; absent: calibrate on training data.
     pub gain: Option<f64>,
@@ -155,11 +155,11 @@ impl Default for MorpiGSpec {
 pub struct MorpiParams {
     /// Signal.
     pub variant: MorpiVariant,
-    /// Minimum peak spacing [s].
+    /// Minimum peak spacing \[s\].
     pub min_peak_spacing: f64,
     /// Minimum prominence (signal units).
     pub min_prominence: f64,
-    /// Minimum width at the full base [s].
+    /// Minimum width at the full base \[s\].
     pub min_width: Option<f64>,
     /// Minimum height (signal units).
     pub min_height: Option<f64>,
@@ -182,7 +182,7 @@ impl MorpiParams {
         r.unwrap_or_else(|_| unreachable!("default MoRPI specs are valid"))
     }
 
-    /// The peak criteria in samples at sample rate `fs` [Hz] (thresholds rounded to the
+    /// The peak criteria in samples at sample rate `fs` \[Hz\] (thresholds rounded to the
     /// nearest sample).
     pub fn criteria(&self, fs: f64) -> PeakCriteria {
         let samples = |s: f64| (s * fs).round();

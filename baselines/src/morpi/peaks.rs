@@ -23,11 +23,11 @@ pub struct PeakCriteria {
     pub min_height: Option<f64>,
     /// Minimum prominence (signal units).
     pub min_prominence: Option<f64>,
-    /// Minimum width [samples], measured at `rel_height`.
+    /// Minimum width \[samples\], measured at `rel_height`.
     pub min_width: Option<f64>,
     /// Relative height at which the width is measured (SciPy's default 0.5; MoRPI uses 1).
     pub rel_height: f64,
-    /// Minimum distance between peaks [samples] (>= 1).
+    /// Minimum distance between peaks \[samples\] (>= 1).
     pub min_distance: Option<usize>,
 }
 
@@ -56,11 +56,11 @@ pub struct Peak {
     pub left_base: usize,
     /// Index of the right base.
     pub right_base: usize,
-    /// Width at `rel_height` [samples].
+    /// Width at `rel_height` \[samples\].
     pub width: f64,
-    /// Interpolated left crossing [samples].
+    /// Interpolated left crossing \[samples\].
     pub left_ip: f64,
-    /// Interpolated right crossing [samples].
+    /// Interpolated right crossing \[samples\].
     pub right_ip: f64,
 }
 

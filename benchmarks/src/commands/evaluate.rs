@@ -12,15 +12,15 @@ pub struct EvaluationReport {
     pub plane: &'static str,
     /// Number of evaluated epochs.
     pub epochs: usize,
-    /// Position RMSE [m].
+    /// Position RMSE \[m\].
     pub prmse_m: f64,
-    /// Mean ATE [m].
+    /// Mean ATE \[m\].
     pub mate_m: f64,
-    /// Final distance error [m].
+    /// Final distance error \[m\].
     pub fde_m: f64,
     /// PRMSE / D * 100 [%].
     pub tde_pct: f64,
-    /// Ground-truth path length D [m].
+    /// Ground-truth path length D \[m\].
     pub path_length_m: f64,
 }
 

@@ -26,7 +26,7 @@ pub struct TrajectoryRecord {
     pub truth_at_gt: Trajectory,
     /// Noise-free truth at every IMU epoch.
     pub truth: Trajectory,
-    /// Ground-truth path length D in the evaluation plane [m] (from the noise-free truth).
+    /// Ground-truth path length D in the evaluation plane \[m\] (from the noise-free truth).
     pub path_length_m: f64,
     /// Error plane of the dataset (horizontal robot, 3D AUV).
     pub plane: ErrorPlane,

@@ -43,21 +43,21 @@ pub struct Evaluation {
     pub method: String,
     /// Trajectory name.
     pub trajectory: String,
-    /// PRMSE [m].
+    /// PRMSE \[m\].
     pub prmse_m: f64,
-    /// MATE [m].
+    /// MATE \[m\].
     pub mate_m: f64,
-    /// FDE [m].
+    /// FDE \[m\].
     pub fde_m: f64,
     /// TDE = PRMSE / D * 100 [%].
     pub tde_pct: f64,
-    /// D [m].
+    /// D \[m\].
     pub path_length_m: f64,
     /// Evaluated epochs.
     pub epochs: usize,
-    /// (t [s], ATE [m]), thinned.
+    /// (t \[s\], ATE \[m\]), thinned.
     pub ate: Vec<[f64; 2]>,
-    /// (t [s], north, east, down [m]) of the estimate, thinned.
+    /// (t \[s\], north, east, down \[m\]) of the estimate, thinned.
     pub track: Vec<[f64; 4]>,
 }
 

@@ -19,11 +19,11 @@ pub struct MainTable {
     pub caption: String,
     /// Column names (trajectories, average, improvement).
     pub columns: Vec<String>,
-    /// PRMSE [m].
+    /// PRMSE \[m\].
     pub prmse_m: MetricBlock,
-    /// MATE [m].
+    /// MATE \[m\].
     pub mate_m: MetricBlock,
-    /// FDE [m].
+    /// FDE \[m\].
     pub fde_m: MetricBlock,
     /// TDE [%].
     pub tde_pct: MetricBlock,
@@ -57,9 +57,9 @@ pub struct CrossvalSet {
     pub train: Vec<u32>,
     /// Test missions.
     pub test: Vec<u32>,
-    /// PiDR PRMSE per test mission [m].
+    /// PiDR PRMSE per test mission \[m\].
     pub pidr_prmse_m: Vec<f64>,
-    /// PiDR-EKF PRMSE per test mission [m].
+    /// PiDR-EKF PRMSE per test mission \[m\].
     pub pidr_ekf_prmse_m: Vec<f64>,
     /// Improvement per mission [%].
     pub improvement_pct: Vec<f64>,
@@ -70,9 +70,9 @@ pub struct CrossvalSet {
 /// Training cost printed in the paper.
 #[derive(Debug, Clone, Deserialize)]
 pub struct TrainingCost {
-    /// Training time [s].
+    /// Training time \[s\].
     pub time_s: f64,
-    /// Peak GPU memory [GB].
+    /// Peak GPU memory \[GB\].
     pub peak_gpu_memory_gb: f64,
 }
 
@@ -85,7 +85,7 @@ pub struct PaperTables {
     pub auv: MainTable,
     /// Cross-validation.
     pub crossval: Vec<CrossvalSet>,
-    /// Ablation: label -> MATE [m] (plus the `label` key).
+    /// Ablation: label -> MATE \[m\] (plus the `label` key).
     pub ablation: BTreeMap<String, toml::Value>,
     /// Training cost.
     pub training: TrainingCost,

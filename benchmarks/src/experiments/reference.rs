@@ -9,7 +9,7 @@ use baselines::metrics::ErrorPlane;
 /// Points of a reference curve.
 const POINTS: usize = 200;
 
-/// The reference's 1-sigma radial error (t [s], sigma [m]) over the trajectory, for the planar
+/// The reference's 1-sigma radial error (t \[s\], sigma \[m\]) over the trajectory, for the planar
 /// INS (robot) or the 3D INS (AUV).
 ///
 /// # Errors

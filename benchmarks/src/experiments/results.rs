@@ -49,9 +49,9 @@ pub struct TrainingRecord {
     pub steps: u64,
     /// Epochs.
     pub epochs: usize,
-    /// Wall time [s].
+    /// Wall time \[s\].
     pub wall_s: f64,
-    /// Mean wall time per step [ms].
+    /// Mean wall time per step \[ms\].
     pub ms_per_step: f64,
     /// Why it stopped.
     pub stop: String,
@@ -74,11 +74,11 @@ pub struct PartResults {
     pub trainings: Vec<TrainingRecord>,
     /// Noise-free truth tracks (t, n, e, d), thinned, by trajectory.
     pub truth_tracks: BTreeMap<String, Vec<[f64; 4]>>,
-    /// Closed-form INS reference curves (t, ATE sigma [m]) by trajectory.
+    /// Closed-form INS reference curves (t, ATE sigma \[m\]) by trajectory.
     pub reference_curves: BTreeMap<String, Vec<[f64; 2]>>,
     /// Failures and remarks (a method that could not run on a trajectory, and why).
     pub notes: Vec<String>,
-    /// Wall time of the part [s].
+    /// Wall time of the part \[s\].
     pub wall_s: f64,
 }
 
@@ -99,7 +99,7 @@ pub struct StudyResults {
     pub seed: u64,
     /// The parts run.
     pub parts: Vec<PartResults>,
-    /// Wall time [s].
+    /// Wall time \[s\].
     pub wall_s: f64,
 }
 

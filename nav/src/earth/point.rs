@@ -27,7 +27,7 @@ pub struct Latitude {
 }
 
 impl Latitude {
-    /// The latitude `lat` [rad] (one `sin_cos`).
+    /// The latitude `lat` \[rad\] (one `sin_cos`).
     #[inline]
     pub fn new(lat: f64) -> Self {
         let (sin, cos) = lat.sin_cos();
@@ -48,7 +48,7 @@ impl Latitude {
         }
     }
 
-    /// This latitude moved by `dlat` [rad]. Shifts below 1e-3 rad (every strapdown step) use
+    /// This latitude moved by `dlat` \[rad\]. Shifts below 1e-3 rad (every strapdown step) use
     /// the sine and cosine series of the shift, whose first omitted terms are below 1e-20.
     #[inline]
     pub fn shifted(&self, dlat: f64) -> Self {
@@ -69,7 +69,7 @@ impl Latitude {
         )
     }
 
-    /// The latitude [rad].
+    /// The latitude \[rad\].
     pub fn value(&self) -> f64 {
         self.lat
     }
@@ -81,11 +81,11 @@ impl Latitude {
     pub fn cos(&self) -> f64 {
         self.cos
     }
-    /// Meridian radius of curvature R_M [m].
+    /// Meridian radius of curvature R_M \[m\].
     pub fn meridian_radius(&self) -> f64 {
         self.meridian_radius
     }
-    /// Transverse (prime vertical) radius of curvature R_N [m].
+    /// Transverse (prime vertical) radius of curvature R_N \[m\].
     pub fn transverse_radius(&self) -> f64 {
         self.transverse_radius
     }
@@ -102,7 +102,7 @@ pub struct EarthPoint {
 }
 
 impl EarthPoint {
-    /// The point at latitude `lat` and height `height` [m] (one division).
+    /// The point at latitude `lat` and height `height` \[m\] (one division).
     #[inline]
     pub fn new(lat: Latitude, height: f64) -> Self {
         let rm = lat.meridian_radius + height;
@@ -123,7 +123,7 @@ impl EarthPoint {
         Self::new(Latitude::new(pos.lat), pos.height)
     }
 
-    /// This point moved by `dlat` [rad] and `dheight` [m], exact to round-off.
+    /// This point moved by `dlat` \[rad\] and `dheight` \[m\], exact to round-off.
     ///
     /// A strapdown step moves by less than [`EarthPoint::SMALL_SHIFT`] rad; then the move is a
     /// first-order update with no division or square root: sine and cosine by angle addition
@@ -167,7 +167,7 @@ impl EarthPoint {
         Self::new(self.lat.shifted(dlat), self.height + dheight)
     }
 
-    /// Largest latitude move [rad] that [`EarthPoint::moved`] makes by first-order update
+    /// Largest latitude move \[rad\] that [`EarthPoint::moved`] makes by first-order update
     /// (64 cm of latitude; a strapdown step at 100 Hz moves this far only above 64 m/s).
     pub const SMALL_SHIFT: f64 = 1e-7;
 
@@ -176,7 +176,7 @@ impl EarthPoint {
         &self.lat
     }
 
-    /// Height above the ellipsoid [m].
+    /// Height above the ellipsoid \[m\].
     pub fn height(&self) -> f64 {
         self.height
     }

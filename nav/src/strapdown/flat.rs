@@ -18,7 +18,7 @@ impl FlatMechanization {
     pub fn new(gravity: f64) -> Self {
         Self { gravity }
     }
-    /// With WGS-84 normal gravity at the given latitude [rad] and height [m].
+    /// With WGS-84 normal gravity at the given latitude \[rad\] and height \[m\].
     pub fn at(lat: f64, height: f64) -> Self {
         Self::new(crate::earth::normal_gravity(lat, height))
     }

@@ -33,7 +33,7 @@ pub const SECTION: &str = "pidr-ekf";
 pub const DEFAULT_R_INFLATION: f64 = 4.0;
 /// Largest accepted R inflation factor.
 pub const MAX_R_INFLATION: f64 = 1e6;
-/// Largest accepted update rate [Hz] (above every IMU rate in use; a rate above the IMU's
+/// Largest accepted update rate \[Hz\] (above every IMU rate in use; a rate above the IMU's
 /// updates at every IMU epoch).
 pub const MAX_UPDATE_RATE_HZ: f64 = 10_000.0;
 
@@ -41,11 +41,11 @@ pub const MAX_UPDATE_RATE_HZ: f64 = 10_000.0;
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ROverrideSpec {
-    /// Position sigma north, east, down [m].
+    /// Position sigma north, east, down \[m\].
     pub position_sigma_m: Option<[f64; 3]>,
     /// Velocity sigma north, east, down [m/s].
     pub velocity_sigma_mps: Option<[f64; 3]>,
-    /// Euler-angle sigma roll, pitch, yaw [deg].
+    /// Euler-angle sigma roll, pitch, yaw \[deg\].
     pub attitude_sigma_deg: Option<[f64; 3]>,
 }
 
@@ -55,7 +55,7 @@ pub struct ROverrideSpec {
 pub struct PidrEkfSpec {
     /// Filter core (mechanization, IMU noise, initial uncertainty).
     pub filter: FilterSpec,
-    /// Measurement update rate [Hz]; unset: the GT rate of the training data.
+    /// Measurement update rate \[Hz\]; unset: the GT rate of the training data.
     pub update_rate_hz: Option<f64>,
     /// Factor on the training-derived measurement variances (>= 1).
     pub r_inflation: f64,
@@ -117,11 +117,11 @@ impl MeasurementBlocks {
 /// Validated per-quantity 1-sigma overrides of R, SI units.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ROverride {
-    /// Position sigma NED [m].
+    /// Position sigma NED \[m\].
     pub position: Option<[f64; 3]>,
     /// Velocity sigma NED [m/s].
     pub velocity: Option<[f64; 3]>,
-    /// Euler-angle sigma roll, pitch, yaw [rad].
+    /// Euler-angle sigma roll, pitch, yaw \[rad\].
     pub attitude: Option<[f64; 3]>,
 }
 
@@ -145,7 +145,7 @@ impl ROverride {
 pub struct PidrEkfConfig {
     /// Filter core.
     pub filter: FilterParams,
-    /// Update rate [Hz]; `None`: the GT rate of the training data.
+    /// Update rate \[Hz\]; `None`: the GT rate of the training data.
     pub update_rate_hz: Option<f64>,
     /// Factor on the training-derived measurement variances.
     pub r_inflation: f64,

@@ -19,7 +19,7 @@ pub const NIS_PROBABILITY: f64 = 0.95;
 /// One measurement update.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct UpdateRecord {
-    /// Time [s].
+    /// Time \[s\].
     pub t: f64,
     /// Normalised innovation squared y^T S^-1 y.
     pub nis: f64,
@@ -59,7 +59,7 @@ pub struct PidrEkfRun {
     pub dof: usize,
     /// The R diagonal used (p, v, eta) [SI^2].
     pub r_diagonal: [f64; 9],
-    /// Update interval [s].
+    /// Update interval \[s\].
     pub update_interval_s: f64,
 }
 
@@ -173,7 +173,7 @@ impl<S: MeasurementSource> PidrEkf<S> {
     pub fn r_diagonal(&self) -> [f64; 9] {
         self.r_diagonal
     }
-    /// The update interval [s].
+    /// The update interval \[s\].
     pub fn update_interval_s(&self) -> f64 {
         self.update_interval_s
     }

@@ -23,7 +23,7 @@ use std::path::Path;
 pub const NOISE_FILE: &str = "pidr_ekf_noise.json";
 /// Format tag of [`NOISE_FILE`].
 pub const NOISE_FORMAT: &str = "pidr-ekf-noise-v1";
-/// Floor of every measurement sigma: position [m] 1 mm, velocity [m/s] 0.1 mm/s, angle [rad]
+/// Floor of every measurement sigma: position \[m\] 1 mm, velocity [m/s] 0.1 mm/s, angle \[rad\]
 /// 10 micro-rad (far below any GT noise in the datasets, so the floor only guards definiteness).
 pub const MIN_SIGMA: [f64; 9] = [1e-3, 1e-3, 1e-3, 1e-4, 1e-4, 1e-4, 1e-5, 1e-5, 1e-5];
 /// Names of the nine components of z, for reports.
@@ -41,7 +41,7 @@ pub struct MeasurementNoise {
     pub mean: [f64; 9],
     /// Mean squared error per component [m^2, (m/s)^2, rad^2].
     pub mean_square: [f64; 9],
-    /// Median GT interval of the training data [s] (the default update interval); `None` when
+    /// Median GT interval of the training data \[s\] (the default update interval); `None` when
     /// no training trajectory has two GT samples.
     pub gt_interval_s: Option<f64>,
     /// Number of GT epochs the statistics come from.

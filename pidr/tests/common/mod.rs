@@ -112,7 +112,7 @@ pub struct ImuErrors {
     pub gyro_bias: [f64; 3],
     pub accel_noise: f64,
     pub gyro_noise: f64,
-    /// Small rotation of the sensor axes about x, y, z [rad].
+    /// Small rotation of the sensor axes about x, y, z \[rad\].
     pub misalignment: [f64; 3],
     pub seed: u64,
 }
@@ -187,7 +187,7 @@ pub fn trajectory(
     TrajectoryData::new(name, imu, gt).expect("analytic data is valid")
 }
 
-/// Horizontal-and-vertical position RMS error of `est` against `motion` [m].
+/// Horizontal-and-vertical position RMS error of `est` against `motion` \[m\].
 pub fn position_rmse(est: &[PoseSample], motion: &Motion) -> f64 {
     let ss: f64 = est
         .iter()

@@ -72,7 +72,7 @@ pub struct GaussMarkovFit {
     pub white_noise: Estimate,
     /// Gauss-Markov standard deviation sigma [unit] (interval widened over the T interval).
     pub sigma: Estimate,
-    /// Gauss-Markov correlation time T [s], with its profile interval (0 when no Gauss-Markov
+    /// Gauss-Markov correlation time T \[s\], with its profile interval (0 when no Gauss-Markov
     /// term was found).
     pub correlation_time: Estimate,
     /// Random walk K [unit / sqrt(s)].

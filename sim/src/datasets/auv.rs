@@ -34,13 +34,13 @@ use crate::scenario::{EarthModelKind, GroundTruthSpec, ImuSpec, OriginSpec, Scen
 use crate::trajectory::{LegSpec, MissionSpec, TrajectorySpec};
 use crate::Result;
 
-/// Mission duration [s] (6.6 min).
+/// Mission duration \[s\] (6.6 min).
 const DURATION_S: f64 = 396.0;
-/// Fixed turn-on bias of the accelerometers [mg].
+/// Fixed turn-on bias of the accelerometers \[mg\].
 const ACCEL_BIAS_MG: [f64; 3] = [0.4, -0.3, 0.5];
 /// Fixed turn-on bias of the gyros [deg/h].
 const GYRO_BIAS_DEG_PER_H: [f64; 3] = [2.4, -2.1, 2.5];
-/// In-run bias stability (Allan floor) of the accelerometers [mg] and gyros [deg/h].
+/// In-run bias stability (Allan floor) of the accelerometers \[mg\] and gyros [deg/h].
 const ACCEL_IN_RUN_MG: f64 = 0.025;
 const GYRO_IN_RUN_DEG_PER_H: f64 = 0.25;
 /// Speeds of the training, test and other missions [m/s].
@@ -48,7 +48,7 @@ const V_TRAIN: f64 = 0.72;
 const V_TEST: f64 = 0.83;
 const V_OTHER: f64 = 0.78;
 
-/// One leg: turn before it [deg], length [m], depth at its end [m], speed [m/s].
+/// One leg: turn before it \[deg\], length \[m\], depth at its end \[m\], speed [m/s].
 type Leg = (f64, f64, Option<f64>, Option<f64>);
 
 struct Mission {

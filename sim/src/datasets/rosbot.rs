@@ -24,7 +24,7 @@
 //! per IMU (no per-run draw), so the INS error of R1-R6 is set by design and only the noise
 //! varies with the seed; `examples/ins_calibration.rs` prints the PRMSE per trajectory.
 //!
-//! | IMU | accel turn-on bias x, y, z [mg] | gyro turn-on bias x, y, z [deg/h] |
+//! | IMU | accel turn-on bias x, y, z \[mg\] | gyro turn-on bias x, y, z [deg/h] |
 //! |---|---|---|
 //! | dot-a | 0.18, -0.15, 0.5 | 20, -15, 40 |
 //! | dot-b | -0.20, 0.16, -0.4 | -25, 10, -55 |
@@ -42,11 +42,11 @@ use crate::scenario::{EarthModelKind, GroundTruthSpec, ImuSpec, OriginSpec, Scen
 use crate::trajectory::{CircleSpec, Direction, RectangleSpec, TrajectorySpec};
 use crate::Result;
 
-/// Session duration [s].
+/// Session duration \[s\].
 const DURATION_S: f64 = 300.0;
 /// Cruise speed [m/s]: 38 m over the 293 s of equivalent full-speed motion.
 const SPEED_MPS: f64 = 0.13;
-/// One IMU: name, lever arm [m], accelerometer turn-on bias [mg], gyro turn-on bias [deg/h].
+/// One IMU: name, lever arm \[m\], accelerometer turn-on bias \[mg\], gyro turn-on bias [deg/h].
 type DotImu = (&'static str, [f64; 3], [f64; 3], [f64; 3]);
 
 /// The three IMUs with their residual turn-on biases.

@@ -22,10 +22,10 @@ pub const DEG_PER_H_PER_SQRT_H: f64 = DEG_PER_H / 60.0;
 /// One deg/h/g (gyro g-sensitivity) in rad/s per m/s^2.
 pub const DEG_PER_H_PER_G: f64 = DEG_PER_H / STANDARD_GRAVITY;
 
-/// Largest scale-factor standard deviation accepted [ppm]: 10 %, beyond which the first-order
+/// Largest scale-factor standard deviation accepted \[ppm\]: 10 %, beyond which the first-order
 /// model (I + S) stops being a scale-factor *error*.
 const MAX_SCALE_FACTOR_PPM: f64 = 1.0e5;
-/// Largest misalignment standard deviation accepted [mrad]: 0.1 rad, the edge of the
+/// Largest misalignment standard deviation accepted \[mrad\]: 0.1 rad, the edge of the
 /// small-angle approximation used for the sensitivity matrix.
 const MAX_MISALIGNMENT_MRAD: f64 = 100.0;
 
@@ -59,7 +59,7 @@ impl TriadErrors {
     pub fn gauss_markov_sigma(&self) -> f64 {
         self.bias_instability / GM_ALLAN_PEAK_RATIO
     }
-    /// Correlation time of the Gauss-Markov process [s] (meaningful when B > 0).
+    /// Correlation time of the Gauss-Markov process \[s\] (meaningful when B > 0).
     pub fn correlation_time(&self) -> f64 {
         self.correlation_time
     }
@@ -79,7 +79,7 @@ impl TriadErrors {
     pub fn scale_factor_sigma(&self) -> f64 {
         self.scale_factor_sigma
     }
-    /// Misalignment standard deviation per off-diagonal element [rad].
+    /// Misalignment standard deviation per off-diagonal element \[rad\].
     pub fn misalignment_sigma(&self) -> f64 {
         self.misalignment_sigma
     }

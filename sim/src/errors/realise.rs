@@ -28,7 +28,7 @@ pub struct ErrorRealisation {
     pub constants: RunConstants,
     /// Accelerometer stochastic parts [m/s^2] (increments: [m/s]).
     pub accel: StochasticSeries,
-    /// Gyro stochastic parts [rad/s] (increments: [rad]).
+    /// Gyro stochastic parts [rad/s] (increments: \[rad\]).
     pub gyro: StochasticSeries,
 }
 

@@ -42,30 +42,30 @@ pub struct AccelErrorSpec {
     /// of the output at tau = 1 s). Per-sample sigma N sqrt(rate_hz) for rates, N sqrt(dt) for
     /// increments.
     pub noise_density_ug_per_sqrt_hz: f64,
-    /// In-run bias stability B [mg]: the floor of the Allan deviation, realised as a first-order
+    /// In-run bias stability B \[mg\]: the floor of the Allan deviation, realised as a first-order
     /// Gauss-Markov process whose Allan maximum equals B (see [`super::process`]).
     pub bias_instability_mg: f64,
-    /// Correlation time T of the bias-instability Gauss-Markov process [s]. Required (> 0)
+    /// Correlation time T of the bias-instability Gauss-Markov process \[s\]. Required (> 0)
     /// when `bias_instability_mg` is non-zero.
     pub bias_correlation_time_s: f64,
     /// Acceleration random walk K [micro-g/sqrt(s)]: the bias is a Wiener process with
     /// standard deviation K sqrt(t) (Allan deviation K sqrt(tau/3)).
     pub random_walk_ug_per_sqrt_s: f64,
-    /// Turn-on bias standard deviation per axis [mg], drawn once per run.
+    /// Turn-on bias standard deviation per axis \[mg\], drawn once per run.
     pub turn_on_bias_mg: f64,
-    /// A fixed turn-on bias per axis [mg], added to the drawn one.
+    /// A fixed turn-on bias per axis \[mg\], added to the drawn one.
     pub turn_on_bias_fixed_mg: Option<[f64; 3]>,
-    /// Scale-factor error standard deviation per axis [ppm], drawn once per run.
+    /// Scale-factor error standard deviation per axis \[ppm\], drawn once per run.
     pub scale_factor_ppm: f64,
     /// Non-orthogonality and misalignment: standard deviation of each of the six off-diagonal
-    /// elements of the small-angle sensitivity matrix [mrad], drawn once per run.
+    /// elements of the small-angle sensitivity matrix \[mrad\], drawn once per run.
     pub misalignment_mrad: f64,
-    /// Quantization step of the rate output (one LSB) [mg].
+    /// Quantization step of the rate output (one LSB) \[mg\].
     pub quantization_mg: f64,
     /// Quantization step of the velocity-increment output (one LSB) [mm/s]; the residual is
     /// carried to the next increment, so the sum of increments stays within half an LSB.
     pub velocity_quantization_mm_per_s: f64,
-    /// Measurement range +- [g]; the output saturates there. Absent: no saturation.
+    /// Measurement range +- \[g\]; the output saturates there. Absent: no saturation.
     pub range_g: Option<f64>,
 }
 
@@ -83,7 +83,7 @@ pub struct GyroErrorSpec {
     /// In-run bias stability B [deg/h]: the floor of the Allan deviation, realised as a
     /// first-order Gauss-Markov process whose Allan maximum equals B.
     pub bias_instability_deg_per_h: f64,
-    /// Correlation time T of the bias-instability Gauss-Markov process [s].
+    /// Correlation time T of the bias-instability Gauss-Markov process \[s\].
     pub bias_correlation_time_s: f64,
     /// Rate random walk K [deg/h/sqrt(h)]: the bias is a Wiener process with standard
     /// deviation K sqrt(t).
@@ -92,10 +92,10 @@ pub struct GyroErrorSpec {
     pub turn_on_bias_deg_per_h: f64,
     /// A fixed turn-on bias per axis [deg/h], added to the drawn one.
     pub turn_on_bias_fixed_deg_per_h: Option<[f64; 3]>,
-    /// Scale-factor error standard deviation per axis [ppm], drawn once per run.
+    /// Scale-factor error standard deviation per axis \[ppm\], drawn once per run.
     pub scale_factor_ppm: f64,
     /// Non-orthogonality and misalignment: standard deviation of each of the six off-diagonal
-    /// elements of the small-angle sensitivity matrix [mrad], drawn once per run.
+    /// elements of the small-angle sensitivity matrix \[mrad\], drawn once per run.
     pub misalignment_mrad: f64,
     /// g-sensitivity: standard deviation of each element of the 3x3 matrix G [deg/h/g]; the gyro
     /// senses G f_ib^b in addition to its rate.

@@ -22,9 +22,9 @@ pub struct Manifest {
     pub crate_version: String,
     /// `flat` or `full`.
     pub earth_model: String,
-    /// IMU rate [Hz].
+    /// IMU rate \[Hz\].
     pub imu_rate_hz: f64,
-    /// Ground-truth rate [Hz].
+    /// Ground-truth rate \[Hz\].
     pub gt_rate_hz: f64,
     /// The files of the directory.
     pub files: Vec<String>,

@@ -10,9 +10,9 @@ pub struct Targets {
     pub speed: Option<f64>,
     /// Turn rate [rad/s] (positive turns right, i.e. clockwise seen from above).
     pub turn_rate: Option<f64>,
-    /// Pitch [rad] (positive nose up, i.e. climbing).
+    /// Pitch \[rad\] (positive nose up, i.e. climbing).
     pub pitch: Option<f64>,
-    /// Roll [rad] (positive right wing down).
+    /// Roll \[rad\] (positive right wing down).
     pub roll: Option<f64>,
 }
 
@@ -32,8 +32,8 @@ pub struct MotionBuilder {
 }
 
 impl MotionBuilder {
-    /// Starts at `start` (NED metres from the origin) with the given heading [rad], speed
-    /// [m/s], pitch and roll [rad] and no turn rate.
+    /// Starts at `start` (NED metres from the origin) with the given heading \[rad\], speed
+    /// [m/s], pitch and roll \[rad\] and no turn rate.
     pub fn new(start: Vector3<f64>, heading: f64, speed: f64, pitch: f64, roll: f64) -> Self {
         Self {
             phases: Vec::new(),
@@ -47,7 +47,7 @@ impl MotionBuilder {
             heading,
         }
     }
-    /// Current time (end of the last phase) [s].
+    /// Current time (end of the last phase) \[s\].
     pub fn time(&self) -> f64 {
         self.t
     }
@@ -59,26 +59,26 @@ impl MotionBuilder {
     pub fn turn_rate(&self) -> f64 {
         self.turn_rate
     }
-    /// Current pitch [rad].
+    /// Current pitch \[rad\].
     pub fn pitch(&self) -> f64 {
         self.pitch
     }
-    /// Current roll [rad].
+    /// Current roll \[rad\].
     pub fn roll(&self) -> f64 {
         self.roll
     }
-    /// Current base heading [rad].
+    /// Current base heading \[rad\].
     pub fn heading(&self) -> f64 {
         self.heading
     }
 
-    /// Holds every channel for `duration` [s] (a constant turn rate keeps turning).
+    /// Holds every channel for `duration` \[s\] (a constant turn rate keeps turning).
     pub fn hold(&mut self, duration: f64) {
         self.ramp(duration, Targets::default());
     }
 
     /// Moves the channels named in `targets` to their targets along the smoothstep over
-    /// `duration` [s]; the others hold. A non-positive duration adds nothing.
+    /// `duration` \[s\]; the others hold. A non-positive duration adds nothing.
     pub fn ramp(&mut self, duration: f64, targets: Targets) {
         if duration <= 0.0 || !duration.is_finite() {
             return;
@@ -104,8 +104,8 @@ impl MotionBuilder {
         self.roll = roll;
     }
 
-    /// Adds a heading weave (see [`Weave`]) from `t_start` to `t_end` [s] with envelope ramp
-    /// `ramp` [s], amplitude [rad] and period [s].
+    /// Adds a heading weave (see [`Weave`]) from `t_start` to `t_end` \[s\] with envelope ramp
+    /// `ramp` \[s\], amplitude \[rad\] and period \[s\].
     pub fn weave(&mut self, t_start: f64, t_end: f64, ramp: f64, amplitude: f64, period: f64) {
         self.weaves.push(Weave {
             t_start,

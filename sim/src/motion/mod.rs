@@ -23,24 +23,24 @@ use nalgebra::{Matrix3, Vector3};
 /// One phase: every channel moves from `.0` to `.1` along the smoothstep over `duration`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Phase {
-    /// Start time [s].
+    /// Start time \[s\].
     pub t0: f64,
-    /// Duration [s] (> 0).
+    /// Duration \[s\] (> 0).
     pub duration: f64,
     /// Speed at start and end [m/s].
     pub speed: (f64, f64),
     /// Turn rate (heading rate of the base path) at start and end [rad/s].
     pub turn_rate: (f64, f64),
-    /// Pitch at start and end [rad].
+    /// Pitch at start and end \[rad\].
     pub pitch: (f64, f64),
-    /// Roll at start and end [rad].
+    /// Roll at start and end \[rad\].
     pub roll: (f64, f64),
-    /// Base heading at the phase start [rad].
+    /// Base heading at the phase start \[rad\].
     pub heading0: f64,
 }
 
 impl Phase {
-    /// End time [s].
+    /// End time \[s\].
     pub fn t1(&self) -> f64 {
         self.t0 + self.duration
     }
@@ -51,15 +51,15 @@ impl Phase {
 /// `t_end`, both along the smoothstep.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Weave {
-    /// Start of the oscillation [s].
+    /// Start of the oscillation \[s\].
     pub t_start: f64,
-    /// End of the oscillation [s].
+    /// End of the oscillation \[s\].
     pub t_end: f64,
-    /// Envelope rise and fall time [s] (at most half of `t_end - t_start`).
+    /// Envelope rise and fall time \[s\] (at most half of `t_end - t_start`).
     pub ramp: f64,
-    /// Heading amplitude A [rad].
+    /// Heading amplitude A \[rad\].
     pub amplitude: f64,
-    /// Period [s].
+    /// Period \[s\].
     pub period: f64,
 }
 
@@ -100,25 +100,25 @@ impl Weave {
 /// The four channels and their derivatives at one instant.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct MotionState {
-    /// Time [s].
+    /// Time \[s\].
     pub t: f64,
     /// Speed s [m/s] and ds/dt [m/s^2].
     pub speed: f64,
     /// ds/dt [m/s^2].
     pub speed_dot: f64,
-    /// Heading psi [rad] (continuous, not wrapped).
+    /// Heading psi \[rad\] (continuous, not wrapped).
     pub heading: f64,
     /// dpsi/dt [rad/s].
     pub heading_dot: f64,
     /// d2psi/dt2 [rad/s^2].
     pub heading_ddot: f64,
-    /// Pitch theta [rad].
+    /// Pitch theta \[rad\].
     pub pitch: f64,
     /// dtheta/dt [rad/s].
     pub pitch_dot: f64,
     /// d2theta/dt2 [rad/s^2].
     pub pitch_ddot: f64,
-    /// Roll phi [rad].
+    /// Roll phi \[rad\].
     pub roll: f64,
     /// dphi/dt [rad/s].
     pub roll_dot: f64,
@@ -130,7 +130,7 @@ pub struct MotionState {
 /// position (raw nalgebra types; frames in the names: `_n` NED, `_b` body).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BodyMotion {
-    /// Time [s].
+    /// Time \[s\].
     pub t: f64,
     /// Velocity v^n [m/s].
     pub v_n: Vector3<f64>,
@@ -232,11 +232,11 @@ impl Motion {
     pub fn weaves(&self) -> &[Weave] {
         &self.weaves
     }
-    /// Start position, north/east/down from the local origin [m].
+    /// Start position, north/east/down from the local origin \[m\].
     pub fn start_position_n(&self) -> Vector3<f64> {
         self.start_position_n
     }
-    /// End of the last phase [s]; past it every channel holds.
+    /// End of the last phase \[s\]; past it every channel holds.
     pub fn natural_duration(&self) -> f64 {
         self.phases.last().map_or(0.0, Phase::t1)
     }

@@ -26,15 +26,15 @@ const MAX_EPOCHS: f64 = 1.0e7;
 /// Validated sparse ground-truth settings.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GroundTruthConfig {
-    /// Rate [Hz].
+    /// Rate \[Hz\].
     pub rate_hz: f64,
     /// IMU epochs per GT epoch.
     pub every: usize,
-    /// Position noise sigma north, east, down [m].
+    /// Position noise sigma north, east, down \[m\].
     pub position_sigma_m: [f64; 3],
     /// Velocity noise sigma [m/s].
     pub velocity_sigma_mps: [f64; 3],
-    /// Attitude noise sigma roll, pitch, yaw [rad].
+    /// Attitude noise sigma roll, pitch, yaw \[rad\].
     pub attitude_sigma_rad: [f64; 3],
 }
 
@@ -316,11 +316,11 @@ impl Scenario {
     pub fn seed(&self) -> u64 {
         self.resolved.seed
     }
-    /// Duration [s].
+    /// Duration \[s\].
     pub fn duration_s(&self) -> f64 {
         self.duration_s
     }
-    /// IMU rate [Hz].
+    /// IMU rate \[Hz\].
     pub fn imu_rate_hz(&self) -> f64 {
         self.imu_rate_hz
     }

@@ -65,13 +65,13 @@ pub enum EarthModelKind {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct OriginSpec {
-    /// Latitude [deg].
+    /// Latitude \[deg\].
     #[serde(default = "default_lat")]
     pub lat_deg: f64,
-    /// Longitude [deg].
+    /// Longitude \[deg\].
     #[serde(default = "default_lon")]
     pub lon_deg: f64,
-    /// Height above the WGS-84 ellipsoid [m].
+    /// Height above the WGS-84 ellipsoid \[m\].
     #[serde(default)]
     pub height_m: f64,
 }
@@ -90,16 +90,16 @@ impl Default for OriginSpec {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GroundTruthSpec {
-    /// Rate [Hz]; the IMU rate must be an integer multiple of it.
+    /// Rate \[Hz\]; the IMU rate must be an integer multiple of it.
     #[serde(default = "default_gt_rate")]
     pub rate_hz: f64,
-    /// Position noise north, east, down [m].
+    /// Position noise north, east, down \[m\].
     #[serde(default)]
     pub position_noise_m: [f64; 3],
     /// Velocity noise north, east, down [m/s].
     #[serde(default)]
     pub velocity_noise_mps: [f64; 3],
-    /// Attitude noise roll, pitch, yaw [deg].
+    /// Attitude noise roll, pitch, yaw \[deg\].
     #[serde(default)]
     pub attitude_noise_deg: [f64; 3],
 }
@@ -124,10 +124,10 @@ pub struct ImuSpec {
     /// Preset name (`sim::presets::names()`); absent: an ideal IMU unless `errors` says more.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub preset: Option<String>,
-    /// Lever arm from the body reference point, body axes forward, right, down [m].
+    /// Lever arm from the body reference point, body axes forward, right, down \[m\].
     #[serde(default)]
     pub lever_arm_m: [f64; 3],
-    /// Mounting rotation of the IMU axes relative to the body: roll, pitch, yaw [deg] (ZYX).
+    /// Mounting rotation of the IMU axes relative to the body: roll, pitch, yaw \[deg\] (ZYX).
     #[serde(default)]
     pub mounting_deg: [f64; 3],
     /// Factor on both white-noise densities (accelerometer and gyro).
@@ -150,11 +150,11 @@ pub struct ScenarioSpec {
     pub description: String,
     /// Master seed of every random stream (at most 2^63 - 1, the TOML integer range).
     pub seed: u64,
-    /// Duration [s] (default: the trajectory's natural duration; longer holds the final
+    /// Duration \[s\] (default: the trajectory's natural duration; longer holds the final
     /// motion). The last IMU epoch is the last multiple of 1 / imu_rate_hz not after it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub duration_s: Option<f64>,
-    /// IMU output rate [Hz] (default: the first IMU's preset rate).
+    /// IMU output rate \[Hz\] (default: the first IMU's preset rate).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub imu_rate_hz: Option<f64>,
     /// Earth model.

@@ -48,27 +48,27 @@ fn default_speed_ramp() -> f64 {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MissionSpec {
-    /// Start position north, east, down [m] (down = depth below the origin).
+    /// Start position north, east, down \[m\] (down = depth below the origin).
     #[serde(default)]
     pub start_position_m: [f64; 3],
-    /// Start heading [deg].
+    /// Start heading \[deg\].
     #[serde(default)]
     pub start_heading_deg: f64,
     /// Cruise speed at the start [m/s].
     pub speed_mps: f64,
-    /// Rest before accelerating to the cruise speed [s]; 0 starts already at cruise speed.
+    /// Rest before accelerating to the cruise speed \[s\]; 0 starts already at cruise speed.
     #[serde(default)]
     pub start_still_s: f64,
-    /// Turn radius of every turn [m].
+    /// Turn radius of every turn \[m\].
     #[serde(default = "default_turn_radius")]
     pub turn_radius_m: f64,
-    /// Largest pitch magnitude of dives and climbs [deg].
+    /// Largest pitch magnitude of dives and climbs \[deg\].
     #[serde(default = "default_max_pitch")]
     pub max_pitch_deg: f64,
-    /// Pitch ramp time of dives and climbs [s].
+    /// Pitch ramp time of dives and climbs \[s\].
     #[serde(default = "default_pitch_ramp")]
     pub pitch_ramp_s: f64,
-    /// Duration of speed changes [s].
+    /// Duration of speed changes \[s\].
     #[serde(default = "default_speed_ramp")]
     pub speed_ramp_s: f64,
     /// The legs.
@@ -79,12 +79,12 @@ pub struct MissionSpec {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LegSpec {
-    /// Heading change before the leg [deg], positive to the right.
+    /// Heading change before the leg \[deg\], positive to the right.
     #[serde(default)]
     pub turn_deg: f64,
-    /// Horizontal length of the leg after its turn [m].
+    /// Horizontal length of the leg after its turn \[m\].
     pub length_m: f64,
-    /// Depth at the end of the leg [m] (default: unchanged).
+    /// Depth at the end of the leg \[m\] (default: unchanged).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub depth_m: Option<f64>,
     /// Cruise speed of the leg [m/s] (default: unchanged).

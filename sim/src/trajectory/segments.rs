@@ -41,11 +41,11 @@ use nalgebra::Vector3;
 use nav::units::DEG;
 use serde::{Deserialize, Serialize};
 
-/// Longest default turn-rate ramp of a turn [s].
+/// Longest default turn-rate ramp of a turn \[s\].
 const DEFAULT_TURN_RAMP_MAX_S: f64 = 3.0;
 /// Default ramp of a turn as a fraction of its nominal duration |angle| / rate.
 const DEFAULT_TURN_RAMP_FRACTION: f64 = 0.25;
-/// Steepest pitch a dive or climb may use [deg].
+/// Steepest pitch a dive or climb may use \[deg\].
 const MAX_DIVE_PITCH_DEG: f64 = 60.0;
 
 fn default_stop_ramp() -> f64 {
@@ -56,16 +56,16 @@ fn default_stop_ramp() -> f64 {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SegmentsSpec {
-    /// Start position north, east, down from the origin [m].
+    /// Start position north, east, down from the origin \[m\].
     #[serde(default)]
     pub start_position_m: [f64; 3],
-    /// Start heading [deg].
+    /// Start heading \[deg\].
     #[serde(default)]
     pub start_heading_deg: f64,
     /// Start speed [m/s].
     #[serde(default)]
     pub start_speed_mps: f64,
-    /// Start pitch [deg].
+    /// Start pitch \[deg\].
     #[serde(default)]
     pub start_pitch_deg: f64,
     /// The segments.
@@ -78,10 +78,10 @@ pub struct SegmentsSpec {
 pub enum SegmentSpec {
     /// Hold every channel for `duration_s`, or for a path length `length_m` (exactly one).
     Straight {
-        /// Duration [s].
+        /// Duration \[s\].
         #[serde(default, skip_serializing_if = "Option::is_none")]
         duration_s: Option<f64>,
-        /// Path length [m] (needs a speed > 0).
+        /// Path length \[m\] (needs a speed > 0).
         #[serde(default, skip_serializing_if = "Option::is_none")]
         length_m: Option<f64>,
     },
@@ -89,19 +89,19 @@ pub enum SegmentSpec {
     /// current speed) or `rate_deg_per_s` (exactly one), with a smooth rate rise and fall of
     /// `ramp_s` each and an optional bank.
     Turn {
-        /// Heading change [deg], positive to the right.
+        /// Heading change \[deg\], positive to the right.
         angle_deg: f64,
-        /// Turn radius [m].
+        /// Turn radius \[m\].
         #[serde(default, skip_serializing_if = "Option::is_none")]
         radius_m: Option<f64>,
         /// Turn rate magnitude [deg/s].
         #[serde(default, skip_serializing_if = "Option::is_none")]
         rate_deg_per_s: Option<f64>,
-        /// Rise and fall time of the turn rate [s] (default: a quarter of the nominal turn
+        /// Rise and fall time of the turn rate \[s\] (default: a quarter of the nominal turn
         /// time, at most 3 s).
         #[serde(default, skip_serializing_if = "Option::is_none")]
         ramp_s: Option<f64>,
-        /// Bank angle magnitude during the turn [deg] (into the turn).
+        /// Bank angle magnitude during the turn \[deg\] (into the turn).
         #[serde(default)]
         bank_deg: f64,
     },
@@ -109,38 +109,38 @@ pub enum SegmentSpec {
     Speed {
         /// Target speed [m/s].
         to_mps: f64,
-        /// Duration [s].
+        /// Duration \[s\].
         duration_s: f64,
     },
     /// Smooth pitch change (climb or dive attitude; the path angle equals the pitch).
     Pitch {
-        /// Target pitch [deg].
+        /// Target pitch \[deg\].
         to_deg: f64,
-        /// Duration [s].
+        /// Duration \[s\].
         duration_s: f64,
     },
     /// Smooth roll change.
     Roll {
-        /// Target roll [deg].
+        /// Target roll \[deg\].
         to_deg: f64,
-        /// Duration [s].
+        /// Duration \[s\].
         duration_s: f64,
     },
     /// Depth change from level flight: pitch to `pitch_deg` over `ramp_s`, hold until the depth
     /// change is reached, pitch back over `ramp_s` (a smaller pitch for small changes).
     Depth {
-        /// Depth change [m], positive deeper.
+        /// Depth change \[m\], positive deeper.
         change_m: f64,
-        /// Largest pitch magnitude [deg].
+        /// Largest pitch magnitude \[deg\].
         pitch_deg: f64,
-        /// Pitch ramp time [s].
+        /// Pitch ramp time \[s\].
         ramp_s: f64,
     },
     /// Decelerate to rest (speed and turn rate to zero over `ramp_s`) and rest `duration_s`.
     Stop {
-        /// Rest time [s].
+        /// Rest time \[s\].
         duration_s: f64,
-        /// Deceleration time [s].
+        /// Deceleration time \[s\].
         #[serde(default = "default_stop_ramp")]
         ramp_s: f64,
     },
@@ -291,7 +291,7 @@ pub(crate) fn add_segment(b: &mut MotionBuilder, seg: &SegmentSpec, field: &str)
     Ok(())
 }
 
-/// A turn by `angle` [rad] at rate magnitude `rate` [rad/s]: the rate rises over `ramp`
+/// A turn by `angle` \[rad\] at rate magnitude `rate` [rad/s]: the rate rises over `ramp`
 /// (default: a quarter of |angle| / rate, at most 3 s), holds, and falls over `ramp`; the
 /// heading change is exactly `angle`. Errors name `ramp_field` when the ramps do not fit.
 pub(crate) fn add_turn(
@@ -338,7 +338,7 @@ pub(crate) fn add_turn(
 }
 
 /// Decelerates to rest (speed and turn rate together, so the path curvature stays constant)
-/// over `ramp` [s] when moving, then rests for `duration` [s].
+/// over `ramp` \[s\] when moving, then rests for `duration` \[s\].
 pub(crate) fn add_stop(b: &mut MotionBuilder, duration: f64, ramp: f64) {
     if b.speed() != 0.0 || b.turn_rate() != 0.0 {
         b.ramp(
@@ -382,9 +382,9 @@ pub(crate) fn integrate01(f: impl Fn(f64) -> f64) -> f64 {
     sum * 0.5 * h
 }
 
-/// A depth change of `dz` [m] (> 0 deeper) from level flight at the current speed, at pitch
-/// magnitude up to `pitch` [rad] with ramps of `ramp` [s]. Returns the horizontal distance it
-/// covers [m].
+/// A depth change of `dz` \[m\] (> 0 deeper) from level flight at the current speed, at pitch
+/// magnitude up to `pitch` \[rad\] with ramps of `ramp` \[s\]. Returns the horizontal distance it
+/// covers \[m\].
 pub(crate) fn add_depth_change(
     b: &mut MotionBuilder,
     dz: f64,

@@ -49,18 +49,18 @@ impl Direction {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct StaticSpec {
-    /// Duration [s].
+    /// Duration \[s\].
     pub duration_s: f64,
-    /// Position north, east, down [m].
+    /// Position north, east, down \[m\].
     #[serde(default)]
     pub position_m: [f64; 3],
-    /// Heading [deg].
+    /// Heading \[deg\].
     #[serde(default)]
     pub heading_deg: f64,
-    /// Pitch [deg].
+    /// Pitch \[deg\].
     #[serde(default)]
     pub pitch_deg: f64,
-    /// Roll [deg].
+    /// Roll \[deg\].
     #[serde(default)]
     pub roll_deg: f64,
 }
@@ -90,28 +90,28 @@ impl StaticSpec {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CircleSpec {
-    /// Radius [m].
+    /// Radius \[m\].
     pub radius_m: f64,
     /// Cruise speed [m/s].
     pub speed_mps: f64,
     /// Turning direction.
     #[serde(default)]
     pub direction: Direction,
-    /// Heading at the start [deg].
+    /// Heading at the start \[deg\].
     #[serde(default)]
     pub start_heading_deg: f64,
-    /// Total duration including rest and ramps [s].
+    /// Total duration including rest and ramps \[s\].
     pub duration_s: f64,
-    /// Start position north, east, down [m].
+    /// Start position north, east, down \[m\].
     #[serde(default)]
     pub start_position_m: [f64; 3],
-    /// Rest before moving [s].
+    /// Rest before moving \[s\].
     #[serde(default = "default_still")]
     pub start_still_s: f64,
-    /// Rest at the end [s].
+    /// Rest at the end \[s\].
     #[serde(default = "default_still")]
     pub end_still_s: f64,
-    /// Acceleration and deceleration time [s].
+    /// Acceleration and deceleration time \[s\].
     #[serde(default = "default_ramp")]
     pub ramp_s: f64,
 }
@@ -164,36 +164,36 @@ impl CircleSpec {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RectangleSpec {
-    /// Length of the first side and the third [m].
+    /// Length of the first side and the third \[m\].
     pub length_m: f64,
-    /// Length of the second side and the fourth [m].
+    /// Length of the second side and the fourth \[m\].
     pub width_m: f64,
     /// Cruise speed [m/s].
     pub speed_mps: f64,
-    /// Nominal corner radius [m] (turn rate = speed / radius).
+    /// Nominal corner radius \[m\] (turn rate = speed / radius).
     pub corner_radius_m: f64,
-    /// Rise and fall time of the corner turn rate [s] (default: a quarter of the corner's
+    /// Rise and fall time of the corner turn rate \[s\] (default: a quarter of the corner's
     /// nominal duration, at most 3 s).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub corner_ramp_s: Option<f64>,
     /// Turning direction.
     #[serde(default)]
     pub direction: Direction,
-    /// Heading of the first side [deg].
+    /// Heading of the first side \[deg\].
     #[serde(default)]
     pub start_heading_deg: f64,
-    /// Total duration including rest and ramps [s].
+    /// Total duration including rest and ramps \[s\].
     pub duration_s: f64,
-    /// Start position north, east, down [m] (the start of the first side's straight).
+    /// Start position north, east, down \[m\] (the start of the first side's straight).
     #[serde(default)]
     pub start_position_m: [f64; 3],
-    /// Rest before moving [s].
+    /// Rest before moving \[s\].
     #[serde(default = "default_still")]
     pub start_still_s: f64,
-    /// Rest at the end (at least) [s].
+    /// Rest at the end (at least) \[s\].
     #[serde(default = "default_still")]
     pub end_still_s: f64,
-    /// Acceleration and deceleration time [s].
+    /// Acceleration and deceleration time \[s\].
     #[serde(default = "default_ramp")]
     pub ramp_s: f64,
 }
@@ -314,17 +314,17 @@ impl RectangleSpec {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SnakeSpec {
-    /// Weave period [s].
+    /// Weave period \[s\].
     pub period_s: f64,
-    /// Heading amplitude [deg].
+    /// Heading amplitude \[deg\].
     pub amplitude_deg: f64,
-    /// Start of the weave [s] (default 0).
+    /// Start of the weave \[s\] (default 0).
     #[serde(default)]
     pub start_s: f64,
-    /// End of the weave [s] (default: the base's natural duration).
+    /// End of the weave \[s\] (default: the base's natural duration).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub end_s: Option<f64>,
-    /// Envelope rise and fall time [s] (default: one period).
+    /// Envelope rise and fall time \[s\] (default: one period).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ramp_s: Option<f64>,
     /// The base trajectory (any kind but `snake`).

@@ -20,17 +20,17 @@ use nav::{
 use std::sync::OnceLock;
 use stepper::{Node, Pos, Sensors, Stepper};
 
-/// Longest integration step of the random-access evaluation [s].
+/// Longest integration step of the random-access evaluation \[s\].
 const RANDOM_ACCESS_STEP: f64 = 0.01;
-/// Spacing of the stored checkpoints of the random-access evaluation [s].
+/// Spacing of the stored checkpoints of the random-access evaluation \[s\].
 const CHECKPOINT_SPACING: f64 = 1.0;
 
 /// The full kinematic truth of the body reference point at one instant.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Kinematics {
-    /// Time [s].
+    /// Time \[s\].
     pub t: f64,
-    /// Position north/east/down from the local origin [m].
+    /// Position north/east/down from the local origin \[m\].
     pub p_n: Vec3<Nav>,
     /// Geodetic position (full Earth model only).
     pub geodetic: Option<Geodetic>,
@@ -202,7 +202,7 @@ impl Truth {
         }
     }
 
-    /// The kinematics at time `t` [s], integrated from the nearest stored checkpoint in steps
+    /// The kinematics at time `t` \[s\], integrated from the nearest stored checkpoint in steps
     /// of at most 10 ms (past the stored checkpoints, from the last one).
     ///
     /// # Errors

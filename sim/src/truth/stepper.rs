@@ -28,10 +28,10 @@ const NODES: [f64; 2] = [(5.0 - SQRT5) / 10.0, (5.0 + SQRT5) / 10.0];
 /// End and interior weights of the 4-point Lobatto rule on [0, 1].
 const W_END: f64 = 1.0 / 12.0;
 const W_MID: f64 = 5.0 / 12.0;
-/// Breakpoints closer than this to an interval end are not split off [s].
+/// Breakpoints closer than this to an interval end are not split off \[s\].
 const SPLIT_EPS: f64 = 1e-9;
 
-/// Position state: NED metres (flat model) or latitude, longitude [rad] and height [m] (full).
+/// Position state: NED metres (flat model) or latitude, longitude \[rad\] and height \[m\] (full).
 /// The full-model variant carries the Earth terms at its position.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum Pos {
