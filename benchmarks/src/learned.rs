@@ -83,25 +83,45 @@ pub fn pidr_ekf_config(section: &str, rec: &TrajectoryRecord) -> Result<pidr::Pi
     Ok(spec.validate()?)
 }
 
-/// Runs PiDR-EKF (the trained PiDR model's outputs fused in the error-state EKF) on a test
-/// record; R comes from the network's error on the training records.
+/// The PiDR-EKF measurement noise R of a trained model: the network's error statistics on
+/// its training records (compute it once per model, not per test trajectory: it runs the
+/// network over every training sample).
 ///
 /// # Errors
-/// Filter or evaluation failures, naming the trajectory.
-pub fn run_pidr_ekf(
+/// Malformed training records or a failure of the network.
+pub fn pidr_ekf_noise(
     model: &pidr::TrainedModel,
-    config: &str,
     train: &[TrajectoryRecord],
-    rec: &TrajectoryRecord,
-) -> Result<Evaluation> {
-    use nav::Navigator;
-    let cfg = pidr_ekf_config(config, rec)?;
+) -> Result<pidr::pidr_ekf::MeasurementNoise> {
     let data = train
         .iter()
         .map(|r| r.training_data())
         .collect::<Result<Vec<_>>>()?;
     let source = |imu: &[ImuSample]| model.predict(imu);
-    let noise = pidr::pidr_ekf::measurement_noise_from_training(&source, &data)?;
+    Ok(pidr::pidr_ekf::measurement_noise_from_training(
+        &source, &data,
+    )?)
+}
+
+/// Runs PiDR-EKF (the trained PiDR model's outputs fused in the error-state EKF) on a test
+/// record with the measurement noise `noise` (from [`pidr_ekf_noise`]; an error there is
+/// reported for this record).
+///
+/// # Errors
+/// The noise's error, filter or evaluation failures, naming the trajectory.
+pub fn run_pidr_ekf(
+    model: &pidr::TrainedModel,
+    config: &str,
+    noise: &Result<pidr::pidr_ekf::MeasurementNoise>,
+    rec: &TrajectoryRecord,
+) -> Result<Evaluation> {
+    use nav::Navigator;
+    let cfg = pidr_ekf_config(config, rec)?;
+    let noise = match noise {
+        Ok(n) => n.clone(),
+        Err(e) => anyhow::bail!("PiDR-EKF measurement noise for {}: {e:#}", rec.name),
+    };
+    let source = |imu: &[ImuSample]| model.predict(imu);
     let mut filter = pidr::PidrEkf::new(source, cfg, noise)?;
     let est = filter
         .navigate(&rec.imu, &rec.initial())

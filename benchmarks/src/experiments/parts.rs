@@ -107,6 +107,7 @@ fn evaluate_split(
     let pc = study.profile.pidr.clone();
     let (model, rec_pidr) = study.train(&label, ModelKind::Pidr, &pc, train)?;
     part.trainings.push(rec_pidr);
+    let noise = crate::learned::pidr_ekf_noise(&model, train);
     for rec in test {
         push(
             &mut g,
@@ -117,7 +118,7 @@ fn evaluate_split(
         push(
             &mut g,
             &mut part.notes,
-            crate::learned::run_pidr_ekf(&model, &study.profile.pidr_ekf, train, rec),
+            crate::learned::run_pidr_ekf(&model, &study.profile.pidr_ekf, &noise, rec),
         );
     }
     Ok(g)
@@ -212,12 +213,13 @@ pub fn crossval(study: &mut Study) -> Result<PartResults> {
             test: test.iter().map(|r| r.name.clone()).collect(),
             evaluations: Vec::new(),
         };
+        let noise = crate::learned::pidr_ekf_noise(&model, &train);
         for r in &test {
             push(&mut g, &mut part.notes, run_model(&model, names::PIDR, r));
             push(
                 &mut g,
                 &mut part.notes,
-                crate::learned::run_pidr_ekf(&model, &study.profile.pidr_ekf, &train, r),
+                crate::learned::run_pidr_ekf(&model, &study.profile.pidr_ekf, &noise, r),
             );
         }
         part.groups.push(g);
