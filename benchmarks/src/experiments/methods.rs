@@ -33,7 +33,7 @@ pub mod names {
     /// PiDR-EKF.
     pub const PIDR_EKF: &str = "PiDR-EKF";
     /// Closed-form physical reference.
-    pub const CLOSED_FORM: &str = "closed-form reference";
+    pub const INS_REFERENCE: &str = "unaided-INS reference";
 }
 
 /// The score of one method on one trajectory, with thinned series for figures.

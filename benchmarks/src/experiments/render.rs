@@ -137,13 +137,14 @@ fn part_figures(mut s: Section, part: &PartResults, group: &Group, dir_prefix: &
         }
         if let Some(r) = part.reference_curves.get(tr) {
             let (x, y) = positive(r);
-            ate = ate
-                .with_series(Series::new(names::CLOSED_FORM, x, y).with_style(SeriesStyle::Dashed));
+            ate = ate.with_series(
+                Series::new(names::INS_REFERENCE, x, y).with_style(SeriesStyle::Dashed),
+            );
         }
         let slug = slug(tr);
         s = s
             .chart(plot.with_clip_to_truth_margin(1.6), format!("figures/{dir_prefix}-{slug}-trajectory"), format!("{tr}: GT and every method in the N-E plane (axes limited to the GT extent; clipped series say so)."))
-            .chart(ate.with_log_y(true), format!("figures/{dir_prefix}-{slug}-ate"), format!("{tr}: ATE over time, with the closed-form 1-sigma drift of an unaided INS with this IMU (dashed; straight-path formulas, REFERENCE.md section 3)."));
+            .chart(ate.with_log_y(true), format!("figures/{dir_prefix}-{slug}-ate"), format!("{tr}: ATE over time, with the 1-sigma drift of an unaided INS with this IMU (dashed; robot: linear covariance analysis of the 2D INS along the true path; AUV: straight-path closed forms, REFERENCE.md section 3)."));
         if part.dataset == "auv" {
             if let Some(truth) = part.truth_tracks.get(tr) {
                 let mut depth = LineChart::new(
@@ -382,8 +383,8 @@ fn protocols_table(part: &PartResults) -> Table {
         t.push_row(row);
     }
     let mut row = vec![Cell::text(format!(
-        "{} (unaided INS, RMS of 1-sigma)",
-        names::CLOSED_FORM
+        "{} (RMS of 1-sigma; robot: covariance analysis along the path, AUV: straight-path closed form)",
+        names::INS_REFERENCE
     ))];
     for g in &part.groups {
         let v: Vec<f64> = g

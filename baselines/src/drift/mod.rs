@@ -24,7 +24,13 @@
 //! model) or spatial (3D model) ATE. On rotation-rich paths a body-fixed accelerometer bias is
 //! modulated by the heading and grows far slower than b_a t^2 / 2 (REFERENCE.md section 3: about
 //! 7 m PRMSE on a 5-minute circle against 200 m on a straight line); the curves assume a straight
-//! path.
+//! path. For a level planar INS on a real path, [`planar_path_reference`] propagates the same
+//! error sources through the linearised error dynamics along the true heading and specific
+//! force (a linear covariance analysis), which captures that modulation.
+
+mod path;
+
+pub use path::{planar_path_reference, PlanarPathSample};
 
 use crate::error::{Error, Result};
 
