@@ -24,13 +24,16 @@
 //! model) or spatial (3D model) ATE. On rotation-rich paths a body-fixed accelerometer bias is
 //! modulated by the heading and grows far slower than b_a t^2 / 2 (REFERENCE.md section 3: about
 //! 7 m PRMSE on a 5-minute circle against 200 m on a straight line); the curves assume a straight
-//! path. For a level planar INS on a real path, [`planar_path_reference`] propagates the same
-//! error sources through the linearised error dynamics along the true heading and specific
-//! force (a linear covariance analysis), which captures that modulation.
+//! path. On a real path, [`planar_path_reference`] (level planar INS) and
+//! [`spatial_path_reference`] (3D INS, the EKF's 15-state error model) propagate the same error
+//! sources through the error dynamics linearised along the true attitude and specific force
+//! (a linear covariance analysis), which captures that modulation.
 
 mod path;
+mod spatial;
 
 pub use path::{planar_path_reference, PlanarPathSample};
+pub use spatial::{spatial_path_reference, SpatialPathSample};
 
 use crate::error::{Error, Result};
 

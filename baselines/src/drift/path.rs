@@ -61,20 +61,7 @@ pub fn planar_path_reference(
             allowed: "at least two samples and two points".into(),
         });
     }
-    for (name, v) in [
-        ("drift.accel_noise_density", inputs.accel_noise_density),
-        ("drift.accel_bias", inputs.accel_bias.abs()),
-        ("drift.gyro_noise_density", inputs.gyro_noise_density),
-        ("drift.gyro_bias", inputs.gyro_bias.abs()),
-        ("drift.tilt", inputs.tilt.abs()),
-        (
-            "drift.initial_velocity_error",
-            inputs.initial_velocity_error.abs(),
-        ),
-        ("drift.gravity", inputs.gravity.abs()),
-    ] {
-        crate::check::non_negative(name, v)?;
-    }
+    check_inputs(inputs)?;
     if let Some(i) = path
         .iter()
         .position(|s| !(s.yaw.is_finite() && s.f_b.iter().all(|x| x.is_finite())))
@@ -136,6 +123,25 @@ pub fn planar_path_reference(
         record(w[1].t, &p, &mut out, &mut next);
     }
     Ok(out)
+}
+
+/// The error magnitudes must be finite; their signs do not matter (they enter squared).
+pub(super) fn check_inputs(inputs: &DriftInputs) -> Result<()> {
+    for (name, v) in [
+        ("drift.accel_noise_density", inputs.accel_noise_density),
+        ("drift.accel_bias", inputs.accel_bias.abs()),
+        ("drift.gyro_noise_density", inputs.gyro_noise_density),
+        ("drift.gyro_bias", inputs.gyro_bias.abs()),
+        ("drift.tilt", inputs.tilt.abs()),
+        (
+            "drift.initial_velocity_error",
+            inputs.initial_velocity_error.abs(),
+        ),
+        ("drift.gravity", inputs.gravity.abs()),
+    ] {
+        crate::check::non_negative(name, v)?;
+    }
+    Ok(())
 }
 
 /// The continuous error-dynamics matrix F at one path sample.

@@ -5,7 +5,7 @@
 //! | [`profile`] | quick / paper profiles (data files) |
 //! | [`data`] | simulate the built-in datasets, cut them into trajectories |
 //! | [`methods`] | run every method on a trajectory and score it |
-//! | [`reference`](mod@reference) | unaided-INS drift reference curves (covariance analysis for the robot, closed forms for the AUV) |
+//! | [`reference`](mod@reference) | unaided-INS drift reference curves (linear covariance analysis along the true path) |
 //! | [`study`] | shared context: datasets and trained models, computed once |
 //! | [`parts`] | the five parts: rosbot, auv, crossval, ablation, protocols |
 //! | [`results`] | the stored results (`results/study.json`) |

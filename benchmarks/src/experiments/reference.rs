@@ -1,14 +1,18 @@
 //! The physical reference of an unaided INS for one trajectory (the expected ATE growth from the
-//! recording IMU's error magnitudes), as a curve: for the level robot a linear covariance
-//! analysis of the planar INS along the true path ([`baselines::drift::planar_path_reference`],
-//! which sees the heading modulate the body-fixed biases); for the AUV the straight-path closed
-//! forms of REFERENCE.md section 3 ([`DriftReference`]).
+//! recording IMU's error magnitudes), as a curve: a linear covariance analysis along the true
+//! path, of the planar INS for the level robot ([`baselines::drift::planar_path_reference`])
+//! and of the 3D INS for the AUV ([`baselines::drift::spatial_path_reference`]). Unlike the
+//! straight-path closed forms of REFERENCE.md section 3 they see the heading modulate the
+//! body-fixed biases.
 
 use super::data::TrajectoryRecord;
 use anyhow::Result;
-use baselines::drift::{planar_path_reference, DriftModel, DriftReference, PlanarPathSample};
+use baselines::drift::{
+    planar_path_reference, spatial_path_reference, PlanarPathSample, SpatialPathSample,
+};
+use baselines::ins::MechanizationKind;
 use baselines::metrics::ErrorPlane;
-use nav::Euler;
+use nav::{Euler, Geodetic};
 
 /// Points of a reference curve.
 const POINTS: usize = 200;
@@ -20,17 +24,17 @@ const POINTS: usize = 200;
 /// Invalid drift inputs (a zero-length trajectory, IMU and truth epochs that differ).
 pub fn reference_curve(rec: &TrajectoryRecord) -> Result<Vec<[f64; 2]>> {
     let t0 = rec.truth.first().map_or(0.0, |p| p.t);
+    anyhow::ensure!(
+        rec.imu.len() == rec.truth.len(),
+        "{}: {} IMU samples against {} truth epochs",
+        rec.name,
+        rec.imu.len(),
+        rec.truth.len()
+    );
+    // the measured specific force stands in for the true one in the linearisation (its noise
+    // enters the attitude coupling at second order only)
     let curve = match rec.plane {
         ErrorPlane::Horizontal => {
-            anyhow::ensure!(
-                rec.imu.len() == rec.truth.len(),
-                "{}: {} IMU samples against {} truth epochs",
-                rec.name,
-                rec.imu.len(),
-                rec.truth.len()
-            );
-            // the measured specific force stands in for the true one in the linearisation
-            // (its noise enters the heading coupling at second order only)
             let path: Vec<PlanarPathSample> = rec
                 .truth
                 .iter()
@@ -44,8 +48,23 @@ pub fn reference_curve(rec: &TrajectoryRecord) -> Result<Vec<[f64; 2]>> {
             planar_path_reference(&rec.drift, &path, POINTS)?
         }
         ErrorPlane::Spatial => {
-            let t1 = rec.truth.last().map_or(0.0, |p| p.t);
-            DriftReference::new(&rec.drift, DriftModel::Spatial, t1 - t0, POINTS)?.total_radial
+            let path: Vec<SpatialPathSample> = rec
+                .truth
+                .iter()
+                .zip(&rec.imu)
+                .map(|(p, s)| SpatialPathSample {
+                    pose: *p,
+                    f_b: s.f_b.vector(),
+                })
+                .collect();
+            let kind = if rec.full_earth {
+                MechanizationKind::Full
+            } else {
+                MechanizationKind::Flat
+            };
+            // the origin only places poses without a geodetic position (flat runs), for the
+            // flat mechanization's gravity
+            spatial_path_reference(&rec.drift, &path, kind, Geodetic::haifa(), POINTS)?
         }
     };
     Ok(curve.iter().map(|&(t, s)| [t0 + t, s]).collect())

@@ -144,7 +144,7 @@ fn part_figures(mut s: Section, part: &PartResults, group: &Group, dir_prefix: &
         let slug = slug(tr);
         s = s
             .chart(plot.with_clip_to_truth_margin(1.6), format!("figures/{dir_prefix}-{slug}-trajectory"), format!("{tr}: GT and every method in the N-E plane (axes limited to the GT extent; clipped series say so)."))
-            .chart(ate.with_log_y(true), format!("figures/{dir_prefix}-{slug}-ate"), format!("{tr}: ATE over time, with the 1-sigma drift of an unaided INS with this IMU (dashed; robot: linear covariance analysis of the 2D INS along the true path; AUV: straight-path closed forms, REFERENCE.md section 3)."));
+            .chart(ate.with_log_y(true), format!("figures/{dir_prefix}-{slug}-ate"), format!("{tr}: ATE over time, with the 1-sigma drift of an unaided INS with this IMU (dashed; a linear covariance analysis of the unaided 2D INS (robot) or 3D INS (AUV) along the true path)."));
         if part.dataset == "auv" {
             if let Some(truth) = part.truth_tracks.get(tr) {
                 let mut depth = LineChart::new(
@@ -383,7 +383,7 @@ fn protocols_table(part: &PartResults) -> Table {
         t.push_row(row);
     }
     let mut row = vec![Cell::text(format!(
-        "{} (RMS of 1-sigma; robot: covariance analysis along the path, AUV: straight-path closed form)",
+        "{} (RMS of 1-sigma; covariance analysis along the path)",
         names::INS_REFERENCE
     ))];
     for g in &part.groups {
