@@ -29,6 +29,7 @@
 //! sources through the error dynamics linearised along the true attitude and specific force
 //! (a linear covariance analysis), which captures that modulation.
 
+mod covariance;
 mod path;
 mod spatial;
 

@@ -16,8 +16,8 @@
 //! with white noises of densities N_g and N_a. The initial covariance holds the initial
 //! velocity error, the accelerometer bias plus the uncompensated tilt (g d0, a body-fixed bias
 //! of the horizontal accelerometers) and the gyro bias. Each sample interval is propagated with
-//! Phi = I + F h + (F h)^2 / 2 and Q_d = Q h + (F Q + Q F^T) h^2 / 2 + F Q F^T h^3 / 3 (Q the
-//! continuous noise covariance), which are exact for the bias -> velocity -> position chain.
+//! the second-order Phi and Q_d of [`super::covariance::propagate`], which are exact for the
+//! bias -> velocity -> position chain.
 //!
 //! On a straight path this reproduces the closed-form accelerometer terms of the module's table;
 //! on a turning path a body-fixed bias is modulated by the heading and grows as b t / omega
@@ -25,6 +25,7 @@
 //! rotates a known speed by its heading), a heading error acts on a strapdown planar INS only
 //! through the specific force it mis-resolves, J R f dpsi.
 
+use super::covariance::{check_inputs, check_path, propagate, Sampler};
 use super::DriftInputs;
 use crate::error::{Error, Result};
 use nalgebra::{SMatrix, SVector};
@@ -54,13 +55,8 @@ pub fn planar_path_reference(
     path: &[PlanarPathSample],
     points: usize,
 ) -> Result<Vec<(f64, f64)>> {
-    if path.len() < 2 || points < 2 {
-        return Err(Error::InvalidParameter {
-            field: "drift.path".into(),
-            value: format!("{} samples, {points} points", path.len()),
-            allowed: "at least two samples and two points".into(),
-        });
-    }
+    let times: Vec<f64> = path.iter().map(|s| s.t).collect();
+    check_path(&times, points)?;
     check_inputs(inputs)?;
     if let Some(i) = path
         .iter()
@@ -70,21 +66,6 @@ pub fn planar_path_reference(
             field: "drift.path".into(),
             value: format!("sample {i}: yaw {}, f_b {:?}", path[i].yaw, path[i].f_b),
             allowed: "a finite heading and specific force".into(),
-        });
-    }
-    if let Some(i) = path
-        .windows(2)
-        .position(|w| w[1].t.partial_cmp(&w[0].t) != Some(std::cmp::Ordering::Greater))
-    {
-        return Err(Error::InvalidParameter {
-            field: "drift.path.t".into(),
-            value: format!(
-                "sample {}: t = {} after {}",
-                i + 1,
-                path[i + 1].t,
-                path[i].t
-            ),
-            allowed: "strictly increasing times".into(),
         });
     }
     let mut p = Matrix8::zeros();
@@ -100,48 +81,14 @@ pub fn planar_path_reference(
     q[(1, 1)] = inputs.accel_noise_density * inputs.accel_noise_density;
     q[(2, 2)] = q[(1, 1)];
 
-    let t0 = path[0].t;
-    let span = path[path.len() - 1].t - t0;
-    let mut out = Vec::with_capacity(points);
-    let mut next = 0;
-    let record = |t: f64, p: &Matrix8, out: &mut Vec<(f64, f64)>, next: &mut usize| {
-        while *next < points && t - t0 >= span * *next as f64 / (points - 1) as f64 - 1e-9 {
-            out.push((t - t0, (p[(3, 3)] + p[(4, 4)]).max(0.0).sqrt()));
-            *next += 1;
-        }
-    };
-    record(t0, &p, &mut out, &mut next);
+    let radial = |p: &Matrix8| (p[(3, 3)] + p[(4, 4)]).max(0.0).sqrt();
+    let mut curve = Sampler::new(path[0].t, path[path.len() - 1].t - path[0].t, points);
+    curve.record(path[0].t, radial(&p));
     for w in path.windows(2) {
-        let h = w[1].t - w[0].t;
-        let f = error_dynamics(&w[0]);
-        let fh = f * h;
-        let phi = Matrix8::identity() + fh + fh * fh * 0.5;
-        let fq = f * q;
-        let q_d =
-            q * h + (fq + fq.transpose()) * (0.5 * h * h) + fq * f.transpose() * (h * h * h / 3.0);
-        p = phi * p * phi.transpose() + q_d;
-        record(w[1].t, &p, &mut out, &mut next);
+        p = propagate(&p, &error_dynamics(&w[0]), &q, w[1].t - w[0].t);
+        curve.record(w[1].t, radial(&p));
     }
-    Ok(out)
-}
-
-/// The error magnitudes must be finite; their signs do not matter (they enter squared).
-pub(super) fn check_inputs(inputs: &DriftInputs) -> Result<()> {
-    for (name, v) in [
-        ("drift.accel_noise_density", inputs.accel_noise_density),
-        ("drift.accel_bias", inputs.accel_bias.abs()),
-        ("drift.gyro_noise_density", inputs.gyro_noise_density),
-        ("drift.gyro_bias", inputs.gyro_bias.abs()),
-        ("drift.tilt", inputs.tilt.abs()),
-        (
-            "drift.initial_velocity_error",
-            inputs.initial_velocity_error.abs(),
-        ),
-        ("drift.gravity", inputs.gravity.abs()),
-    ] {
-        crate::check::non_negative(name, v)?;
-    }
-    Ok(())
+    Ok(curve.finish())
 }
 
 /// The continuous error-dynamics matrix F at one path sample.

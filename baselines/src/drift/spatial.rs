@@ -6,8 +6,8 @@
 //! The initial covariance holds the initial velocity error on three axes, the attitude error
 //! `tilt` on three axes, and the accelerometer and gyro biases (constant: no bias random walk).
 //! The white noises enter velocity and attitude with the accelerometer and gyro densities.
-//! Intervals of about [`STEP_S`] are propagated with the second-order Phi and
-//! Q_d = Q h + (F Q + Q F^T) h^2 / 2 + F Q F^T h^3 / 3.
+//! Intervals of about [`STEP_S`] are propagated with the second-order Phi and Q_d of
+//! [`super::covariance::propagate`].
 //!
 //! On a straight path at constant velocity this gives the closed forms of the module's table
 //! (accelerometer terms on three axes, tilt and gyro bias through g on two); on a path that
@@ -16,8 +16,9 @@
 //! Earth and transport rates on the errors, so there is no Schuler feedback (the AUV's 6.6 min
 //! missions are short against the 84 min period).
 
+use super::covariance::{check_inputs, check_path, propagate, Sampler};
 use super::DriftInputs;
-use crate::ekf::propagation::{system_matrix, transition};
+use crate::ekf::propagation::system_matrix;
 use crate::ekf::{ErrorMatrix, Nominal, ATT, BA, BG, POS, VEL};
 use crate::error::{Error, Result};
 use crate::ins::MechanizationKind;
@@ -51,14 +52,9 @@ pub fn spatial_path_reference(
     origin: Geodetic,
     points: usize,
 ) -> Result<Vec<(f64, f64)>> {
-    if path.len() < 2 || points < 2 {
-        return Err(Error::InvalidParameter {
-            field: "drift.path".into(),
-            value: format!("{} samples, {points} points", path.len()),
-            allowed: "at least two samples and two points".into(),
-        });
-    }
-    super::path::check_inputs(inputs)?;
+    let times: Vec<f64> = path.iter().map(|s| s.pose.t).collect();
+    check_path(&times, points)?;
+    check_inputs(inputs)?;
     if let Some(i) = path.iter().position(|s| {
         !(s.pose.t.is_finite() && s.pose.v_n.is_finite() && s.f_b.iter().all(|x| x.is_finite()))
     }) {
@@ -66,16 +62,6 @@ pub fn spatial_path_reference(
             field: "drift.path".into(),
             value: format!("sample {i} is not finite"),
             allowed: "finite times, velocities and specific forces".into(),
-        });
-    }
-    if let Some(i) = path
-        .windows(2)
-        .position(|w| w[1].pose.t.partial_cmp(&w[0].pose.t) != Some(std::cmp::Ordering::Greater))
-    {
-        return Err(Error::InvalidParameter {
-            field: "drift.path.t".into(),
-            value: format!("sample {}: t = {}", i + 1, path[i + 1].pose.t),
-            allowed: "strictly increasing times".into(),
         });
     }
     let t0 = path[0].pose.t;
@@ -106,29 +92,16 @@ pub fn spatial_path_reference(
             .max(0.0)
             .sqrt()
     };
-    let mut out = Vec::with_capacity(points);
-    let mut next = 0;
-    let record = |t: f64, p: &ErrorMatrix, out: &mut Vec<(f64, f64)>, next: &mut usize| {
-        while *next < points && t - t0 >= span * *next as f64 / (points - 1) as f64 - 1e-9 {
-            out.push((t - t0, radial(p)));
-            *next += 1;
-        }
-    };
-    record(t0, &p, &mut out, &mut next);
+    let mut curve = Sampler::new(t0, span, points);
+    curve.record(t0, radial(&p));
     for w in thinned.windows(2) {
         let (a, b) = (w[0], w[1]);
-        let h = b.pose.t - a.pose.t;
         let nominal = Nominal::new(kind, &a.pose, a.pose.t, origin);
         let f_n = a.pose.c_b_n.matrix() * a.f_b;
-        let f = system_matrix(&nominal, &f_n);
-        let phi = transition(&f, h, 2);
-        let fq = f * q;
-        let q_d =
-            q * h + (fq + fq.transpose()) * (0.5 * h * h) + fq * f.transpose() * (h * h * h / 3.0);
-        p = phi * p * phi.transpose() + q_d;
-        record(b.pose.t, &p, &mut out, &mut next);
+        p = propagate(&p, &system_matrix(&nominal, &f_n), &q, b.pose.t - a.pose.t);
+        curve.record(b.pose.t, radial(&p));
     }
-    Ok(out)
+    Ok(curve.finish())
 }
 
 #[cfg(test)]
