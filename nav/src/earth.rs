@@ -9,7 +9,7 @@
 
 mod point;
 
-pub use point::{EarthPoint, Latitude};
+pub use point::{shifted_sin_cos, small_sin_cos, EarthPoint, Latitude};
 
 use crate::frames::{Ecef, Nav, Rotation, Vec3};
 use nalgebra::{Matrix3, Vector3};

@@ -45,8 +45,12 @@ impl Default for EarthCache {
 }
 
 impl EarthCache {
-    /// Steps after which the point is evaluated afresh.
-    pub const MAX_AGE: u32 = 1024;
+    /// Steps after which the point is evaluated afresh. A step's update adds a nearly
+    /// constant increment to large numbers (R_N near 6.4e6 m, sin lat), so its rounding is
+    /// biased, about half an ulp per step in the same direction: 1024 steps reach 7e-14 of
+    /// R_N and 7e-13 m/s^2 of gravity, 64 steps stay near 5e-15 of either, for one fresh
+    /// evaluation (about 30 ns) per 64 steps.
+    pub const MAX_AGE: u32 = 64;
 
     /// The cached point of `pos`, or a fresh evaluation.
     #[inline]

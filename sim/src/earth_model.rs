@@ -14,6 +14,7 @@ use nav::earth::{
     normal_gravity, EARTH_RATE, ECCENTRICITY_SQ, FLATTENING, GM, GRAVITY_EQUATOR, SEMI_MAJOR_AXIS,
     SEMI_MINOR_AXIS, SOMIGLIANA_K,
 };
+use nav::earth::{EarthPoint, Latitude};
 use nav::Geodetic;
 
 /// The Earth model of a scenario.
@@ -41,6 +42,15 @@ impl EarthModel {
     }
 }
 
+/// dR_M/dlat and dR_N/dlat [m/rad] at a latitude: R_N q and 3 R_M q with
+/// q = e^2 sin cos / (1 - e^2 sin^2) = e^2 sin cos (R_N / a)^2 (no division).
+#[inline]
+pub(crate) fn radius_derivatives(l: &Latitude) -> (f64, f64) {
+    let inv_root = l.transverse_radius() * (1.0 / SEMI_MAJOR_AXIS);
+    let q = ECCENTRICITY_SQ * l.sin() * l.cos() * inv_root * inv_root;
+    (3.0 * l.meridian_radius() * q, l.transverse_radius() * q)
+}
+
 /// Earth terms at one position of the full model (all vary slowly along a trajectory, so
 /// linear interpolation between two epochs 10 ms apart is exact to far below 1e-15).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -49,6 +59,8 @@ pub(crate) struct EarthTerms {
     pub sin_lat: f64,
     pub cos_lat: f64,
     pub tan_lat: f64,
+    /// 1 / cos(lat).
+    pub sec_lat: f64,
     /// Meridian radius R_M \[m\].
     pub rm: f64,
     /// Transverse radius R_N \[m\].
@@ -72,33 +84,38 @@ pub(crate) struct EarthTerms {
 }
 
 impl EarthTerms {
-    /// The terms at latitude `lat` \[rad\] and height `h` \[m\] (one `sin_cos` and one `sqrt`;
-    /// the values equal `nav::earth`'s radii, normal gravity and Earth rate to round-off).
+    /// The terms at latitude `lat` \[rad\] and height `h` \[m\].
     pub fn at(lat: f64, h: f64) -> Self {
-        let (s, c) = lat.sin_cos();
-        let s2 = s * s;
-        // R_N = a / sqrt(1 - e^2 s^2) and R_M = R_N^3 (1 - e^2) / a^2
-        let w = 1.0 - ECCENTRICITY_SQ * s2;
-        let root = w.sqrt();
-        let rn = SEMI_MAJOR_AXIS / root;
-        let rm = rn * rn * rn * (1.0 - ECCENTRICITY_SQ) / (SEMI_MAJOR_AXIS * SEMI_MAJOR_AXIS);
-        let q = ECCENTRICITY_SQ * s * c / w;
-        let g = Gravity::at(s2, 2.0 * s * c, root, h);
+        Self::of(&EarthPoint::at(&Geodetic::new(lat, 0.0, h)))
+    }
+
+    /// The terms at a point, with no division, square root or trigonometric call: the radii,
+    /// reciprocals, normal gravity and Earth rate are the point's own (bit for bit those of
+    /// `nav`'s full mechanization), and 1 / sqrt(1 - e^2 sin^2 lat) = R_N / a.
+    #[inline]
+    pub fn of(p: &EarthPoint) -> Self {
+        let l = p.latitude();
+        let (s, c) = (l.sin(), l.cos());
+        let (rm, rn) = (l.meridian_radius(), l.transverse_radius());
+        let (drm, drn) = radius_derivatives(l);
+        let g = Gravity::at(s * s, 2.0 * s * c, rn * (1.0 / SEMI_MAJOR_AXIS), p.height());
+        let sec = p.inv_cos();
         Self {
-            lat,
+            lat: l.value(),
             sin_lat: s,
             cos_lat: c,
-            tan_lat: s / c,
+            tan_lat: s * sec,
+            sec_lat: sec,
             rm,
             rn,
-            drm: 3.0 * rm * q,
-            drn: rn * q,
-            k_m: 1.0 / (rm + h),
-            k_n: 1.0 / (rn + h),
-            gamma: g.gamma,
+            drm,
+            drn,
+            k_m: p.inv_meridian(),
+            k_n: p.inv_transverse(),
+            gamma: p.normal_gravity(),
             gamma_h: g.gamma_h,
             gamma_lat: g.gamma_lat,
-            omega_ie_n: Vector3::new(EARTH_RATE * c, 0.0, -EARTH_RATE * s),
+            omega_ie_n: p.earth_rate_n().vector(),
         }
     }
 
@@ -110,6 +127,7 @@ impl EarthTerms {
             sin_lat: l(a.sin_lat, b.sin_lat),
             cos_lat: l(a.cos_lat, b.cos_lat),
             tan_lat: l(a.tan_lat, b.tan_lat),
+            sec_lat: l(a.sec_lat, b.sec_lat),
             rm: l(a.rm, b.rm),
             rn: l(a.rn, b.rn),
             drm: l(a.drm, b.drm),
@@ -171,28 +189,28 @@ impl EarthTerms {
     }
 }
 
-/// Normal gravity (Somigliana with the second-order height correction, as
-/// `nav::earth::normal_gravity`) and its partial derivatives, differentiated analytically.
+/// The partial derivatives of normal gravity (Somigliana with the second-order height
+/// correction, as `nav::earth::normal_gravity`), differentiated analytically.
 struct Gravity {
-    gamma: f64,
     gamma_h: f64,
     gamma_lat: f64,
 }
 
 impl Gravity {
-    /// From sin^2 lat, sin 2 lat, sqrt(1 - e^2 sin^2 lat) and the height.
-    fn at(s2: f64, sin2lat: f64, root: f64, h: f64) -> Self {
-        let g0 = GRAVITY_EQUATOR * (1.0 + SOMIGLIANA_K * s2) / root;
+    /// From sin^2 lat, sin 2 lat, 1 / sqrt(1 - e^2 sin^2 lat) and the height.
+    #[inline]
+    fn at(s2: f64, sin2lat: f64, inv_root: f64, h: f64) -> Self {
+        let g0 = GRAVITY_EQUATOR * (1.0 + SOMIGLIANA_K * s2) * inv_root;
         let dg0_ds2 = GRAVITY_EQUATOR
-            * (SOMIGLIANA_K / root
-                + (1.0 + SOMIGLIANA_K * s2) * 0.5 * ECCENTRICITY_SQ / (root * root * root));
+            * inv_root
+            * (SOMIGLIANA_K
+                + (1.0 + SOMIGLIANA_K * s2) * 0.5 * ECCENTRICITY_SQ * inv_root * inv_root);
         let m = EARTH_RATE * EARTH_RATE * SEMI_MAJOR_AXIS * SEMI_MAJOR_AXIS * SEMI_MINOR_AXIS / GM;
         let c1 = 2.0 / SEMI_MAJOR_AXIS * (1.0 + FLATTENING + m - 2.0 * FLATTENING * s2);
         let dc1_ds2 = 2.0 / SEMI_MAJOR_AXIS * (-2.0 * FLATTENING);
         let c2 = 3.0 / (SEMI_MAJOR_AXIS * SEMI_MAJOR_AXIS);
         let height_factor = 1.0 - c1 * h + c2 * h * h;
         Self {
-            gamma: g0 * height_factor,
             gamma_h: g0 * (-c1 + 2.0 * c2 * h),
             gamma_lat: sin2lat * (dg0_ds2 * height_factor - g0 * dc1_ds2 * h),
         }
@@ -206,7 +224,7 @@ fn gravity_derivatives(lat: f64, h: f64) -> (f64, f64) {
     let g = Gravity::at(
         s * s,
         (2.0 * lat).sin(),
-        (1.0 - ECCENTRICITY_SQ * s * s).sqrt(),
+        1.0 / (1.0 - ECCENTRICITY_SQ * s * s).sqrt(),
         h,
     );
     (g.gamma_h, g.gamma_lat)

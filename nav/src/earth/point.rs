@@ -16,6 +16,30 @@ use super::{
 use crate::frames::{Nav, Vec3};
 use nalgebra::Vector3;
 
+/// sin and cos of a small angle `x` \[rad\] by their series, for |x| < 0.01 (first omitted
+/// terms x^9 / 9! and x^8 / 8!, below 3e-24 and 3e-21); `None` for larger angles.
+#[inline]
+pub fn small_sin_cos(x: f64) -> Option<(f64, f64)> {
+    if x.abs() >= 0.01 {
+        return None;
+    }
+    // (constant reciprocals are multiplications: a division by 6.0 would not be folded)
+    let x2 = x * x;
+    Some((
+        x * (1.0 - x2 * (1.0 / 6.0) * (1.0 - x2 * (1.0 / 20.0) * (1.0 - x2 * (1.0 / 42.0)))),
+        1.0 - x2 * 0.5 * (1.0 - x2 * (1.0 / 12.0) * (1.0 - x2 * (1.0 / 30.0))),
+    ))
+}
+
+/// sin and cos of `a + d`, given `sin_a = sin a` and `cos_a = cos a`, by angle addition: the
+/// shift's sine and cosine come from [`small_sin_cos`] where it applies (a strapdown step's
+/// move), from `sin_cos` otherwise. Equal to a fresh evaluation to round-off.
+#[inline]
+pub fn shifted_sin_cos(sin_a: f64, cos_a: f64, d: f64) -> (f64, f64) {
+    let (sd, cd) = small_sin_cos(d).unwrap_or_else(|| d.sin_cos());
+    (sin_a * cd + cos_a * sd, cos_a * cd - sin_a * sd)
+}
+
 /// A latitude with its sine, cosine and radii of curvature.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Latitude {
@@ -48,25 +72,11 @@ impl Latitude {
         }
     }
 
-    /// This latitude moved by `dlat` \[rad\]. Shifts below 1e-3 rad (every strapdown step) use
-    /// the sine and cosine series of the shift, whose first omitted terms are below 1e-20.
+    /// This latitude moved by `dlat` \[rad\], by [`shifted_sin_cos`].
     #[inline]
     pub fn shifted(&self, dlat: f64) -> Self {
-        let (sd, cd) = if dlat.abs() < 1e-3 {
-            // (constant reciprocals are multiplications: a division by 6.0 would not be folded)
-            let d2 = dlat * dlat;
-            (
-                dlat * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0))),
-                1.0 - d2 * 0.5 * (1.0 - d2 * (1.0 / 12.0)),
-            )
-        } else {
-            dlat.sin_cos()
-        };
-        Self::from_trig(
-            self.lat + dlat,
-            self.sin * cd + self.cos * sd,
-            self.cos * cd - self.sin * sd,
-        )
+        let (sin, cos) = shifted_sin_cos(self.sin, self.cos, dlat);
+        Self::from_trig(self.lat + dlat, sin, cos)
     }
 
     /// The latitude \[rad\].
@@ -181,6 +191,21 @@ impl EarthPoint {
         self.height
     }
 
+    /// 1 / (R_M + h) \[1/m\].
+    pub fn inv_meridian(&self) -> f64 {
+        self.inv_rm_h
+    }
+
+    /// 1 / (R_N + h) \[1/m\].
+    pub fn inv_transverse(&self) -> f64 {
+        self.inv_rn_h
+    }
+
+    /// 1 / cos(latitude).
+    pub fn inv_cos(&self) -> f64 {
+        self.inv_cos
+    }
+
     /// Normal gravity magnitude (Somigliana with the second-order height correction) [m/s^2].
     #[inline]
     pub fn normal_gravity(&self) -> f64 {
@@ -235,6 +260,19 @@ mod tests {
 
     fn close(a: f64, b: f64, rel: f64) -> bool {
         (a - b).abs() <= rel * a.abs().max(b.abs()).max(1e-300)
+    }
+
+    #[test]
+    fn small_angle_series_equal_libm_to_round_off() {
+        for x in [0.0, 1e-12, -3e-9, 2e-6, -4e-4, 1e-3, 0.004, -0.0099] {
+            let (s, c) = small_sin_cos(x).expect("small angle");
+            assert!((s - x.sin()).abs() <= f64::EPSILON * x.abs(), "sin {x}");
+            assert!((c - x.cos()).abs() <= f64::EPSILON, "cos {x}");
+        }
+        assert!(small_sin_cos(0.01).is_none());
+        assert!(small_sin_cos(-0.5).is_none());
+        let (s, c) = shifted_sin_cos(0.3_f64.sin(), 0.3_f64.cos(), -0.8);
+        assert!((s - (-0.5_f64).sin()).abs() < 2e-16 && (c - (-0.5_f64).cos()).abs() < 2e-16);
     }
 
     #[test]
@@ -302,23 +340,33 @@ mod tests {
 
     #[test]
     fn chained_small_moves_stay_on_the_fresh_evaluation() {
-        // the round-off of chained first-order moves (a strapdown run's cache) stays small
-        let mut p = EarthPoint::at(&Geodetic::new(0.5725, 0.0, 5.0));
-        let (mut lat, mut h) = (0.5725, 5.0);
-        for k in 0..crate::state::EarthCache::MAX_AGE {
-            let d = 2e-8 * ((k as f64) * 0.01).sin();
-            p = p.moved(d, -0.01);
-            lat += d;
-            h -= 0.01;
+        // the round-off of chained first-order moves (a strapdown run's cache) stays small;
+        // nearly constant moves (a straight leg) are the worst case, as their roundings share
+        // a direction
+        for varying in [false, true] {
+            let mut p = EarthPoint::at(&Geodetic::new(0.5725, 0.0, 5.0));
+            let (mut lat, mut h) = (0.5725, 5.0);
+            for k in 0..crate::state::EarthCache::MAX_AGE {
+                let d = if varying {
+                    2e-8 * ((k as f64) * 0.01).sin()
+                } else {
+                    1.3e-9
+                };
+                p = p.moved(d, -0.01);
+                lat += d;
+                h -= 0.01;
+            }
+            let fresh = EarthPoint::at(&Geodetic::new(lat, 0.0, h));
+            let (a, b) = (p.latitude(), fresh.latitude());
+            // measured on the constant moves: sin 1e-15, R_N 4e-15 relative, 1/(R_M + h)
+            // 2e-15, 1/cos 3e-15, gravity 4e-14 m/s^2
+            assert!((a.sin() - b.sin()).abs() < 1e-14);
+            assert!(close(a.transverse_radius(), b.transverse_radius(), 1e-14));
+            assert!(close(p.inv_rm_h, fresh.inv_rm_h, 1e-14));
+            assert!(close(p.inv_cos, fresh.inv_cos, 1e-14));
+            assert!((p.normal_gravity() - fresh.normal_gravity()).abs() < 1e-13);
+            assert!((p.height() - h).abs() < 1e-12);
         }
-        let fresh = EarthPoint::at(&Geodetic::new(lat, 0.0, h));
-        let (a, b) = (p.latitude(), fresh.latitude());
-        // measured: 2e-14 (a cache's worst case, after EarthCache::MAX_AGE steps); 1e-13 of
-        // latitude is 0.6 micrometre, far below what the gravity and rate terms resolve
-        assert!((a.sin() - b.sin()).abs() < 1e-13);
-        assert!(close(p.inv_rm_h, fresh.inv_rm_h, 1e-13));
-        assert!(close(p.inv_cos, fresh.inv_cos, 1e-13));
-        assert!((p.height() - h).abs() < 1e-12);
     }
 
     #[test]

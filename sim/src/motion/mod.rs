@@ -106,6 +106,8 @@ pub struct MotionState {
     pub speed: f64,
     /// ds/dt [m/s^2].
     pub speed_dot: f64,
+    /// d2s/dt2 [m/s^3].
+    pub speed_ddot: f64,
     /// Heading psi \[rad\] (continuous, not wrapped).
     pub heading: f64,
     /// dpsi/dt [rad/s].
@@ -136,6 +138,8 @@ pub struct BodyMotion {
     pub v_n: Vector3<f64>,
     /// dv^n/dt [m/s^2].
     pub a_n: Vector3<f64>,
+    /// d2v^n/dt2 (jerk) [m/s^3].
+    pub j_n: Vector3<f64>,
     /// Attitude C_b^n.
     pub c_b_n: Matrix3<f64>,
     /// Body rate relative to NED, omega_nb^b [rad/s].
@@ -164,13 +168,6 @@ impl MotionState {
         (Vector3::new(ct * cp, ct * sp, -st), (sp, cp), (st, ct))
     }
 
-    /// Velocity v^n of this state [m/s] (bit for bit the `v_n` of [`Self::body_motion`], for
-    /// a fraction of its cost).
-    #[inline]
-    pub fn velocity_n(&self) -> Vector3<f64> {
-        self.direction().0 * self.speed
-    }
-
     /// Velocity, acceleration, attitude and body rates of this state.
     pub fn body_motion(&self) -> BodyMotion {
         let (u, (sp, cp), (st, ct)) = self.direction();
@@ -178,8 +175,17 @@ impl MotionState {
         let s = self.speed;
         let u_theta = Vector3::new(-st * cp, -st * sp, -ct);
         let u_psi = Vector3::new(-ct * sp, ct * cp, 0.0);
+        let (p1, y1) = (self.pitch_dot, self.heading_dot);
         let v_n = u * s;
-        let a_n = u * self.speed_dot + (u_theta * self.pitch_dot + u_psi * self.heading_dot) * s;
+        // u' and u'' along the path (u_thth = -u, u_thpsi, u_psipsi the second partials)
+        let u_dot = u_theta * p1 + u_psi * y1;
+        let u_theta_psi = Vector3::new(st * sp, -st * cp, 0.0);
+        let u_psi_psi = Vector3::new(-ct * cp, -ct * sp, 0.0);
+        let u_ddot = u_theta * self.pitch_ddot + u_psi * self.heading_ddot - u * (p1 * p1)
+            + u_theta_psi * (2.0 * p1 * y1)
+            + u_psi_psi * (y1 * y1);
+        let a_n = u * self.speed_dot + u_dot * s;
+        let j_n = u * self.speed_ddot + u_dot * (2.0 * self.speed_dot) + u_ddot * s;
         let c_b_n = Matrix3::new(
             ct * cp,
             sr * st * cp - cr * sp,
@@ -191,7 +197,7 @@ impl MotionState {
             sr * ct,
             cr * ct,
         );
-        let (r1, p1, y1) = (self.roll_dot, self.pitch_dot, self.heading_dot);
+        let r1 = self.roll_dot;
         let (r2, p2, y2) = (self.roll_ddot, self.pitch_ddot, self.heading_ddot);
         let omega_nb_b = Vector3::new(
             r1 - y1 * st,
@@ -207,6 +213,7 @@ impl MotionState {
             t: self.t,
             v_n,
             a_n,
+            j_n,
             c_b_n,
             omega_nb_b,
             omega_dot_nb_b,
@@ -322,7 +329,7 @@ impl Motion {
                 let d = b - a;
                 (a + d * s0, d * s1, d * s2)
             };
-            let (speed, speed_dot, _) = ch(p.speed);
+            let (speed, speed_dot, speed_ddot) = ch(p.speed);
             let (rate, rate_dot, _) = ch(p.turn_rate);
             let (pitch, pitch_dot, pitch_ddot) = ch(p.pitch);
             let (roll, roll_dot, roll_ddot) = ch(p.roll);
@@ -332,6 +339,7 @@ impl Motion {
                 t,
                 speed,
                 speed_dot,
+                speed_ddot,
                 heading,
                 heading_dot: rate,
                 heading_ddot: rate_dot,
@@ -355,11 +363,6 @@ impl Motion {
     /// The body motion at `t` (see [`Self::state`] for `hint`).
     pub fn body_motion(&self, t: f64, hint: &mut usize) -> BodyMotion {
         self.state(t, hint).body_motion()
-    }
-
-    /// The velocity v^n at `t` [m/s] (see [`Self::state`] for `hint`).
-    pub fn velocity_n(&self, t: f64, hint: &mut usize) -> Vector3<f64> {
-        self.state(t, hint).velocity_n()
     }
 }
 
@@ -420,6 +423,8 @@ mod tests {
             let q = m.body_motion(t - FD_STEP, &mut hint);
             let a_fd = (p.v_n - q.v_n) / (2.0 * FD_STEP);
             assert!((a_fd - c.a_n).norm() < FD_TOL, "a_n at {t}");
+            let j_fd = (p.a_n - q.a_n) / (2.0 * FD_STEP);
+            assert!((j_fd - c.j_n).norm() < FD_TOL, "j_n at {t}");
             let al_fd = (p.omega_nb_b - q.omega_nb_b) / (2.0 * FD_STEP);
             assert!((al_fd - c.omega_dot_nb_b).norm() < FD_TOL, "alpha at {t}");
             // C' = C [omega x]

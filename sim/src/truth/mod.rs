@@ -2,17 +2,19 @@
 //! the IMU rate that produces the truth and the ideal IMU signals of every mounted IMU.
 //!
 //! Position is the integral of the analytic velocity (flat model: NED metres; full model:
-//! geodetic latitude, longitude and height from their rate equations), computed by
-//! Gauss-Lobatto quadrature split at the motion's breakpoints (see the `stepper` module). In the
+//! geodetic latitude, longitude and height from their rate equations), computed by Hermite
+//! quadrature split at the motion's breakpoints (see the `stepper` module). In the
 //! full model the north/east/down columns are the `nav::LocalFrame` conversion of the geodetic
 //! truth (so they include the curvature of the ellipsoid; they are not the integral of v^n).
 
+mod geodetic;
 mod stepper;
 
 use crate::earth_model::EarthModel;
 use crate::ideal::{rotation_from_matrix, to_imu, Mounting, SensorNode};
 use crate::motion::Motion;
 use crate::{Error, Result};
+use geodetic::Geo;
 use nalgebra::{Matrix3, Vector3};
 use nav::{
     Body, Euler, Geodetic, ImuIncrement, ImuSample, LocalFrame, Nav, PoseSample, Rotation, Vec3,
@@ -101,35 +103,50 @@ pub struct Truth {
     motion: Motion,
     model: EarthModel,
     frame: LocalFrame,
-    /// ECEF position of the origin and C_e^n there, for the fast NED conversion.
+    /// ECEF position of the origin and C_e^n there, both in the ECEF axes turned by the
+    /// origin's longitude (so that positions need the sine and cosine of their longitude
+    /// difference only), for the fast NED conversion.
     origin_ecef: Vector3<f64>,
     c_e_n: Matrix3<f64>,
+    /// sin and cos of the origin's latitude.
+    origin_trig: (f64, f64),
     checkpoints: OnceLock<Vec<(f64, Pos)>>,
 }
 
 impl Truth {
     /// The truth of `motion` on `model`, with NED positions relative to `origin`.
     pub fn new(motion: Motion, model: EarthModel, origin: Geodetic) -> Self {
+        let at_zero_lon = Geodetic::new(origin.lat, 0.0, origin.height);
         Self {
             motion,
             model,
             frame: LocalFrame::new(origin),
-            origin_ecef: nav::earth::geodetic_to_ecef(&origin).vector(),
-            c_e_n: nav::earth::c_e_n(&origin).matrix(),
+            origin_ecef: nav::earth::geodetic_to_ecef(&at_zero_lon).vector(),
+            c_e_n: nav::earth::c_e_n(&at_zero_lon).matrix(),
+            origin_trig: origin.lat.sin_cos(),
             checkpoints: OnceLock::new(),
         }
     }
 
-    /// North/east/down of a geodetic position whose Earth terms are known: the same
-    /// conversion as `LocalFrame::to_ned` (through ECEF), reusing sin/cos of the latitude and
-    /// R_N.
-    fn to_ned(&self, terms: &crate::earth_model::EarthTerms, lon: f64, h: f64) -> Vector3<f64> {
-        let (so, co) = lon.sin_cos();
-        let rc = (terms.rn + h) * terms.cos_lat;
+    /// North/east/down of a geodetic position: the same conversion as `LocalFrame::to_ned`
+    /// (through ECEF), in ECEF axes turned by the origin's longitude, with the sines and
+    /// cosines of latitude and longitude by angle addition from the origin's (the differences'
+    /// by their series, below 0.01 rad). Round-off about 1e-9 m, as through ECEF. (The Earth
+    /// terms a position carries are moved by first-order updates, whose chained round-off,
+    /// harmless in the sensor model, would be amplified here by the Earth radius.)
+    fn to_ned(&self, lat: f64, lon: f64, h: f64) -> Vector3<f64> {
+        let trig = |d: f64| nav::earth::small_sin_cos(d).unwrap_or_else(|| d.sin_cos());
+        let o = self.frame.origin();
+        let (sd, cd) = trig(lat - o.lat);
+        let (s0, c0) = self.origin_trig;
+        let (s, c) = (s0 * cd + c0 * sd, c0 * cd - s0 * sd);
+        let (so, co) = trig(lon - o.lon);
+        let rn = nav::earth::SEMI_MAJOR_AXIS / (1.0 - nav::earth::ECCENTRICITY_SQ * s * s).sqrt();
+        let rc = (rn + h) * c;
         let r = Vector3::new(
             rc * co,
             rc * so,
-            (terms.rn * (1.0 - nav::earth::ECCENTRICITY_SQ) + h) * terms.sin_lat,
+            (rn * (1.0 - nav::earth::ECCENTRICITY_SQ) + h) * s,
         );
         self.c_e_n * (r - self.origin_ecef)
     }
@@ -172,7 +189,7 @@ impl Truth {
             EarthModel::Flat { .. } => Pos::Flat(p0),
             EarthModel::Full => {
                 let g = self.frame.to_geodetic(&Vec3::from_vector(p0));
-                Pos::full(g.lat, g.lon, g.height)
+                Pos::Full(Geo::new(g.lat, g.lon, g.height))
             }
         }
     }
@@ -185,9 +202,9 @@ impl Truth {
         let bm = &node.bm;
         let (p_n, geodetic) = match node.pos {
             Pos::Flat(p) => (Vec3::from_vector(p), None),
-            Pos::Full { lat, lon, h, terms } => (
-                Vec3::from_vector(self.to_ned(&terms, lon, h)),
-                Some(Geodetic::new(lat, lon, h)),
+            Pos::Full(g) => (
+                Vec3::from_vector(self.to_ned(g.lat(), g.lon, g.height())),
+                Some(Geodetic::new(g.lat(), g.lon, g.height())),
             ),
         };
         Kinematics {
@@ -313,7 +330,6 @@ impl Truth {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::earth_model::EarthTerms;
 
     /// Round-off of an ECEF difference near 6.4e6 m: about 1e-9 m.
     const NED_TOL_M: f64 = 1e-8;
@@ -374,6 +390,28 @@ mod tests {
         );
     }
 
+    /// The sequential pass's NED columns against the ECEF conversion of its own geodetic
+    /// positions, over many re-anchoring spans of the positions' Earth terms (a conversion
+    /// that used those first-order-updated terms would be off by up to 1e-7 m).
+    #[test]
+    fn sequential_ned_is_the_conversion_of_the_geodetic_truth() {
+        let s = crate::datasets::scenario("auv-t10").expect("built-in");
+        let truth = crate::simulate::truth_of(&s);
+        let run = truth
+            .generate(100.0, 12_000, &[], ImuStreams::Rates)
+            .expect("valid rate");
+        for k in run.kinematics.iter().step_by(97) {
+            let g = k.geodetic.expect("full model");
+            let slow = truth.frame().to_ned(&g).vector();
+            assert!(
+                (k.p_n.vector() - slow).norm() < NED_TOL_M,
+                "t = {}: {} vs {slow}",
+                k.t,
+                k.p_n.vector()
+            );
+        }
+    }
+
     #[test]
     fn fast_ned_matches_local_frame() {
         let origin = Geodetic::haifa();
@@ -382,9 +420,14 @@ mod tests {
             EarthModel::Full,
             origin,
         );
-        for &(dlat, dlon, h) in &[(0.0, 0.0, 0.0), (1e-4, -2e-4, -35.0), (-3e-3, 5e-3, 120.0)] {
+        for &(dlat, dlon, h) in &[
+            (0.0, 0.0, 0.0),
+            (1e-4, -2e-4, -35.0),
+            (-3e-3, 5e-3, 120.0),
+            (0.02, -0.3, 10.0),
+        ] {
             let g = Geodetic::new(origin.lat + dlat, origin.lon + dlon, h);
-            let fast = truth.to_ned(&EarthTerms::at(g.lat, g.height), g.lon, g.height);
+            let fast = truth.to_ned(g.lat, g.lon, g.height);
             let slow = truth.frame().to_ned(&g).vector();
             assert!((fast - slow).norm() < NED_TOL_M, "{fast} vs {slow}");
         }

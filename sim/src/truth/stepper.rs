@@ -1,22 +1,29 @@
-//! Sequential integration of the truth: position by Gauss-Lobatto quadrature of the analytic
-//! velocity, and the integrals of the reference-point specific force and angular rate over each
-//! interval by the same rule.
+//! Sequential integration of the truth: position by two-point Hermite quadrature of the
+//! analytic velocity, and the integrals of the reference-point specific force and angular rate
+//! over each interval by Gauss-Lobatto quadrature.
 //!
-//! The 4-point Gauss-Lobatto-Legendre rule (nodes 0, (5 -+ sqrt 5)/10, 1; weights 1/12, 5/12,
-//! 5/12, 1/12) is exact for polynomials of degree 5 and shares its end nodes with the
-//! neighbouring intervals and with the rate samples, so an interval costs three new motion
-//! evaluations. Its error on an interval of length h is h^7 f^(6) / 1 512 000; at h = 1/100 s
-//! and the fastest built-in motion (snake, 2.5 rad/s) that is below 1e-18 of the signal.
+//! Position: the quintic Hermite rule on an interval of length h,
+//! `h/2 (f_a + f_b) + h^2/10 (f'_a - f'_b) + h^3/120 (f''_a + f''_b)`, is exact for
+//! polynomials of degree 5, with error h^7 f^(6) / 100 800. It needs the integrand and its
+//! first two derivatives at the interval ends only, where the truth is evaluated anyway
+//! (flat model: velocity, acceleration and jerk; full model: the geodetic rates and their
+//! derivatives, see the `geodetic` module), so the position costs no motion evaluation
+//! inside the interval. At h = 1/100 s and the fastest built-in motion (snake, 2.5 rad/s,
+//! |v^(6)| about 250 m/s^7) the error is below 1e-17 m per step. The full model's rates at
+//! the end use a third-order Taylor prediction of the end position (error about
+//! snap * h^4 / 24 < 1e-11 m, which changes R_M + h by parts in 1e18).
+//!
+//! Sensor integrals: the 4-point Gauss-Lobatto-Legendre rule (nodes 0, (5 -+ sqrt 5)/10, 1;
+//! weights 1/12, 5/12, 5/12, 1/12) is exact for polynomials of degree 5 and shares its end
+//! nodes with the neighbouring intervals and with the rate samples, so an interval costs two
+//! interior sensor evaluations; error as for the position rule (h^7 f^(6) / 1 512 000).
+//! Earth terms at interior nodes are interpolated linearly between the two ends, exact to
+//! ~(h^2 / 8) * d2/dt2 of the terms, below 1e-15 of their value.
+//!
 //! Intervals are split at the motion's breakpoints, where derivatives of order four and above
 //! may jump, so every quadrature sees a smooth integrand.
-//!
-//! Full model: latitude and longitude are integrated from `lat' = v_N / (R_M + h)` and
-//! `lon' = v_E / ((R_N + h) cos lat)`, height from `h' = -v_D`. The rates at interior nodes use
-//! a second-order Taylor prediction of the node position (error ~ jerk * h^3 / 6 ~ 1e-9 m, which
-//! changes R_M + h by a relative 1e-16), so the integration error per step is at round-off
-//! level (1e-16 rad). Earth terms at interior nodes are interpolated linearly between the two
-//! ends, exact to ~(h^2 / 8) * d2/dt2 of the terms, below 1e-15 of their value.
 
+use super::geodetic::{rate_jet, Geo};
 use crate::earth_model::{EarthModel, EarthTerms};
 use crate::ideal::{sensor_node, Env, SensorNode};
 use crate::motion::{BodyMotion, Motion};
@@ -31,29 +38,19 @@ const W_MID: f64 = 5.0 / 12.0;
 /// Breakpoints closer than this to an interval end are not split off \[s\].
 const SPLIT_EPS: f64 = 1e-9;
 
-/// Position state: NED metres (flat model) or latitude, longitude \[rad\] and height \[m\] (full).
-/// The full-model variant carries the Earth terms at its position.
+/// Position state: NED metres (flat model) or the geodetic position (full).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum Pos {
     Flat(Vector3<f64>),
-    Full {
-        lat: f64,
-        lon: f64,
-        h: f64,
-        terms: EarthTerms,
-    },
+    Full(Geo),
 }
 
-impl Pos {
-    /// A full-model position with its Earth terms.
-    pub fn full(lat: f64, lon: f64, h: f64) -> Self {
-        Pos::Full {
-            lat,
-            lon,
-            h,
-            terms: EarthTerms::at(lat, h),
-        }
-    }
+/// The quintic Hermite rule: the integral over an interval of length `h` of a function with
+/// value, first and second derivative `fa` at its start and `fb` at its end.
+#[inline]
+fn hermite(h: f64, fa: &[Vector3<f64>; 3], fb: &[Vector3<f64>; 3]) -> Vector3<f64> {
+    ((fa[0] + fb[0]) * 0.5 + ((fa[1] - fb[1]) * 0.1 + (fa[2] + fb[2]) * (h * (1.0 / 120.0))) * h)
+        * h
 }
 
 /// The truth at one instant with everything the sensors need.
@@ -62,15 +59,6 @@ pub(crate) struct Node {
     pub bm: BodyMotion,
     pub pos: Pos,
     pub sensor: SensorNode,
-}
-
-impl Node {
-    fn env(&self, flat_gravity: f64) -> Env<'_> {
-        match &self.pos {
-            Pos::Full { terms, .. } => Env::Full(terms),
-            Pos::Flat(_) => Env::Flat(flat_gravity),
-        }
-    }
 }
 
 /// Which sensor quantities a stepper evaluates.
@@ -89,7 +77,10 @@ pub(crate) struct Stepper<'a> {
     gravity: f64,
     hint: usize,
     next_bp: usize,
-    cur: Node,
+    /// The current node and the one the next step writes (swapped by each step, so that a
+    /// step writes its node in place instead of copying it).
+    nodes: [Node; 2],
+    cur: usize,
     sensors: Sensors,
     lever: bool,
 }
@@ -111,13 +102,13 @@ impl<'a> Stepper<'a> {
         };
         let mut hint = 0;
         let bm = motion.body_motion(t, &mut hint);
-        let mut cur = Node {
+        let mut node = Node {
             bm,
             pos,
             sensor: SensorNode::zeros(),
         };
         if sensors != Sensors::Off {
-            cur.sensor = sensor_node(&bm, cur.env(gravity), lever);
+            node.sensor = sensor_at(&bm, &pos, gravity, lever);
         }
         let next_bp = motion
             .breakpoints()
@@ -127,7 +118,8 @@ impl<'a> Stepper<'a> {
             gravity,
             hint,
             next_bp,
-            cur,
+            nodes: [node; 2],
+            cur: 0,
             sensors,
             lever,
         }
@@ -135,7 +127,7 @@ impl<'a> Stepper<'a> {
 
     /// The truth at the current time.
     pub fn current(&self) -> &Node {
-        &self.cur
+        &self.nodes[self.cur]
     }
 
     /// Advances to `t1` (> current time), adding the integral of the sensor node over the
@@ -144,7 +136,7 @@ impl<'a> Stepper<'a> {
         let bps = self.motion.breakpoints();
         while self.next_bp < bps.len() && bps[self.next_bp] < t1 - SPLIT_EPS {
             let b = bps[self.next_bp];
-            if b > self.cur.bm.t + SPLIT_EPS {
+            if b > self.current().bm.t + SPLIT_EPS {
                 self.step(b, acc);
             }
             self.next_bp += 1;
@@ -156,86 +148,109 @@ impl<'a> Stepper<'a> {
     }
 
     fn step(&mut self, b: f64, acc: &mut SensorNode) {
-        let a = self.cur.bm.t;
-        let h = b - a;
-        let (t1, t2) = (a + NODES[0] * h, a + NODES[1] * h);
-        // the interior nodes need the whole body motion only for the sensor integrals; the
-        // position quadrature needs their velocity
-        let interior = (self.sensors == Sensors::SamplesAndIntegrals).then(|| {
-            (
-                self.motion.body_motion(t1, &mut self.hint),
-                self.motion.body_motion(t2, &mut self.hint),
-            )
-        });
-        let (v1, v2) = match &interior {
-            Some((bm1, bm2)) => (bm1.v_n, bm2.v_n),
-            None => (
-                self.motion.velocity_n(t1, &mut self.hint),
-                self.motion.velocity_n(t2, &mut self.hint),
-            ),
-        };
-        let bmb = self.motion.body_motion(b, &mut self.hint);
-        let bma = &self.cur.bm;
-        let pos = match self.cur.pos {
+        let [n0, n1] = &mut self.nodes;
+        let (cur, next) = if self.cur == 0 { (n0, n1) } else { (n1, n0) };
+        let h = b - cur.bm.t;
+        next.bm = self.motion.body_motion(b, &mut self.hint);
+        let (bma, bmb) = (&cur.bm, &next.bm);
+        next.pos = match &cur.pos {
             Pos::Flat(p) => {
-                let dp = (bma.v_n + bmb.v_n) * W_END + (v1 + v2) * W_MID;
-                Pos::Flat(p + dp * h)
+                let fa = [bma.v_n, bma.a_n, bma.j_n];
+                Pos::Flat(p + hermite(h, &fa, &[bmb.v_n, bmb.a_n, bmb.j_n]))
             }
-            Pos::Full {
-                lat,
-                lon,
-                h: ht,
-                terms: e,
-            } => {
-                let rates = |t: f64, v_n: &Vector3<f64>| {
-                    let d = t - a;
-                    let dn = bma.v_n.x * d + 0.5 * bma.a_n.x * d * d;
-                    let dd = bma.v_n.z * d + 0.5 * bma.a_n.z * d * d;
-                    let hj = ht - dd;
-                    let dlat = dn * e.k_m;
-                    let k_m = 1.0 / (e.rm + e.drm * dlat + hj);
-                    let k_n = 1.0 / (e.rn + e.drn * dlat + hj);
-                    let cos = e.cos_lat - e.sin_lat * dlat;
-                    (v_n.x * k_m, v_n.y * k_n / cos)
-                };
-                let (la, oa) = (bma.v_n.x * e.k_m, bma.v_n.y * e.k_n / e.cos_lat);
-                let (l1, o1) = rates(t1, &v1);
-                let (l2, o2) = rates(t2, &v2);
-                let (lb, ob) = rates(b, &bmb.v_n);
-                let lat_b = lat + h * ((la + lb) * W_END + (l1 + l2) * W_MID);
-                let lon_b = lon + h * ((oa + ob) * W_END + (o1 + o2) * W_MID);
-                let vd = (bma.v_n.z + bmb.v_n.z) * W_END + (v1.z + v2.z) * W_MID;
-                Pos::full(lat_b, lon_b, ht - h * vd)
+            Pos::Full(g) => {
+                let ra = rate_jet(&g.point, bma);
+                let guess = (ra[0] + (ra[1] * 0.5 + ra[2] * (h * (1.0 / 6.0))) * h) * h;
+                let rb = rate_jet(&g.point.moved(guess.x, guess.z), bmb);
+                Pos::Full(g.moved(&hermite(h, &ra, &rb)))
             }
-        };
-        let mut next = Node {
-            bm: bmb,
-            pos,
-            sensor: SensorNode::zeros(),
         };
         if self.sensors != Sensors::Off {
-            next.sensor = sensor_node(&bmb, next.env(self.gravity), self.lever);
+            next.sensor = sensor_at(bmb, &next.pos, self.gravity, self.lever);
         }
-        if let Some((bm1, bm2)) = &interior {
-            let (s1, s2) = match (&self.cur.pos, &next.pos) {
-                (Pos::Full { terms: ea, .. }, Pos::Full { terms: eb, .. }) => {
-                    let e1 = EarthTerms::lerp(ea, eb, NODES[0]);
-                    let e2 = EarthTerms::lerp(ea, eb, NODES[1]);
-                    (
-                        sensor_node(bm1, Env::Full(&e1), self.lever),
-                        sensor_node(bm2, Env::Full(&e2), self.lever),
-                    )
+        if self.sensors == Sensors::SamplesAndIntegrals {
+            let (motion, hint) = (self.motion, &mut self.hint);
+            integrate_sensors(motion, hint, cur, next, self.gravity, self.lever, acc);
+        }
+        self.cur = 1 - self.cur;
+    }
+}
+
+/// The reference-point sensor node of body motion `bm` at position `pos`.
+#[inline]
+fn sensor_at(bm: &BodyMotion, pos: &Pos, gravity: f64, lever: bool) -> SensorNode {
+    match pos {
+        Pos::Full(g) => sensor_node(bm, Env::Full(&EarthTerms::of(&g.point)), lever),
+        Pos::Flat(_) => sensor_node(bm, Env::Flat(gravity), lever),
+    }
+}
+
+/// Adds the Lobatto integral of the sensor node over the interval from node `a` to node `b`
+/// to `acc`.
+fn integrate_sensors(
+    motion: &Motion,
+    hint: &mut usize,
+    a: &Node,
+    b: &Node,
+    gravity: f64,
+    lever: bool,
+    acc: &mut SensorNode,
+) {
+    let (ta, h) = (a.bm.t, b.bm.t - a.bm.t);
+    let bm1 = motion.body_motion(ta + NODES[0] * h, hint);
+    let bm2 = motion.body_motion(ta + NODES[1] * h, hint);
+    let (s1, s2) = match (&a.pos, &b.pos) {
+        (Pos::Full(ga), Pos::Full(gb)) => {
+            let (ea, eb) = (EarthTerms::of(&ga.point), EarthTerms::of(&gb.point));
+            let e1 = EarthTerms::lerp(&ea, &eb, NODES[0]);
+            let e2 = EarthTerms::lerp(&ea, &eb, NODES[1]);
+            (
+                sensor_node(&bm1, Env::Full(&e1), lever),
+                sensor_node(&bm2, Env::Full(&e2), lever),
+            )
+        }
+        _ => (
+            sensor_node(&bm1, Env::Flat(gravity), lever),
+            sensor_node(&bm2, Env::Flat(gravity), lever),
+        ),
+    };
+    acc.add_scaled(&a.sensor, W_END * h);
+    acc.add_scaled(&s1, W_MID * h);
+    acc.add_scaled(&s2, W_MID * h);
+    acc.add_scaled(&b.sensor, W_END * h);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The rule integrates polynomials up to degree 5 exactly, and t^6 on [0, 1] with its
+    /// error constant 6! / 100 800 (the rule overestimates).
+    #[test]
+    fn hermite_rule_is_exact_to_degree_five_with_its_error_constant() {
+        let h = 0.37;
+        for n in 0..=6i32 {
+            // f = t^n on [0, h] and its first two derivatives at both ends
+            let d = |t: f64, k: i32| -> f64 {
+                let c: f64 = (0..k).map(|i| (n - i) as f64).product();
+                if n < k {
+                    0.0
+                } else {
+                    c * t.powi(n - k)
                 }
-                _ => (
-                    sensor_node(bm1, Env::Flat(self.gravity), self.lever),
-                    sensor_node(bm2, Env::Flat(self.gravity), self.lever),
-                ),
             };
-            acc.add_scaled(&self.cur.sensor, W_END * h);
-            acc.add_scaled(&s1, W_MID * h);
-            acc.add_scaled(&s2, W_MID * h);
-            acc.add_scaled(&next.sensor, W_END * h);
+            let jet = |t: f64| [0, 1, 2].map(|k| Vector3::new(d(t, k), 0.0, 0.0));
+            let got = hermite(h, &jet(0.0), &jet(h)).x;
+            let exact = h.powi(n + 1) / (n + 1) as f64;
+            let expected_error = if n == 6 {
+                720.0 * h.powi(7) / 100_800.0
+            } else {
+                0.0
+            };
+            assert!(
+                (got - exact - expected_error).abs() < 1e-16,
+                "t^{n}: {got} vs {exact}"
+            );
         }
-        self.cur = next;
     }
 }
