@@ -55,12 +55,9 @@ pub(crate) fn radius_derivatives(l: &Latitude) -> (f64, f64) {
 /// linear interpolation between two epochs 10 ms apart is exact to far below 1e-15).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct EarthTerms {
-    pub lat: f64,
     pub sin_lat: f64,
     pub cos_lat: f64,
     pub tan_lat: f64,
-    /// 1 / cos(lat).
-    pub sec_lat: f64,
     /// Meridian radius R_M \[m\].
     pub rm: f64,
     /// Transverse radius R_N \[m\].
@@ -73,12 +70,10 @@ pub(crate) struct EarthTerms {
     pub k_m: f64,
     /// 1 / (R_N + h) [1/m].
     pub k_n: f64,
+    /// Height \[m\].
+    pub height: f64,
     /// Normal gravity magnitude [m/s^2].
     pub gamma: f64,
-    /// d gamma / d h [1/s^2].
-    pub gamma_h: f64,
-    /// d gamma / d lat [m/s^2/rad].
-    pub gamma_lat: f64,
     /// Earth rate in NED [rad/s].
     pub omega_ie_n: Vector3<f64>,
 }
@@ -98,23 +93,18 @@ impl EarthTerms {
         let (s, c) = (l.sin(), l.cos());
         let (rm, rn) = (l.meridian_radius(), l.transverse_radius());
         let (drm, drn) = radius_derivatives(l);
-        let g = Gravity::at(s * s, 2.0 * s * c, rn * (1.0 / SEMI_MAJOR_AXIS), p.height());
-        let sec = p.inv_cos();
         Self {
-            lat: l.value(),
             sin_lat: s,
             cos_lat: c,
-            tan_lat: s * sec,
-            sec_lat: sec,
+            tan_lat: s * p.inv_cos(),
             rm,
             rn,
             drm,
             drn,
             k_m: p.inv_meridian(),
             k_n: p.inv_transverse(),
+            height: p.height(),
             gamma: p.normal_gravity(),
-            gamma_h: g.gamma_h,
-            gamma_lat: g.gamma_lat,
             omega_ie_n: p.earth_rate_n().vector(),
         }
     }
@@ -123,20 +113,17 @@ impl EarthTerms {
     pub fn lerp(a: &Self, b: &Self, x: f64) -> Self {
         let l = |p: f64, q: f64| p + (q - p) * x;
         Self {
-            lat: l(a.lat, b.lat),
             sin_lat: l(a.sin_lat, b.sin_lat),
             cos_lat: l(a.cos_lat, b.cos_lat),
             tan_lat: l(a.tan_lat, b.tan_lat),
-            sec_lat: l(a.sec_lat, b.sec_lat),
             rm: l(a.rm, b.rm),
             rn: l(a.rn, b.rn),
             drm: l(a.drm, b.drm),
             drn: l(a.drn, b.drn),
             k_m: l(a.k_m, b.k_m),
             k_n: l(a.k_n, b.k_n),
+            height: l(a.height, b.height),
             gamma: l(a.gamma, b.gamma),
-            gamma_h: l(a.gamma_h, b.gamma_h),
-            gamma_lat: l(a.gamma_lat, b.gamma_lat),
             omega_ie_n: a.omega_ie_n + (b.omega_ie_n - a.omega_ie_n) * x,
         }
     }
@@ -173,6 +160,13 @@ impl EarthTerms {
     /// order in |dr| / R (the normal-gravity gradient plus the centrifugal gradient), used for
     /// the specific force of an IMU away from the reference point.
     pub fn gravity_gradient(&self) -> Matrix3<f64> {
+        let (s, c) = (self.sin_lat, self.cos_lat);
+        let d = Gravity::at(
+            s * s,
+            2.0 * s * c,
+            self.rn * (1.0 / SEMI_MAJOR_AXIS),
+            self.height,
+        );
         let g = Matrix3::new(
             -self.gamma * self.k_m,
             0.0,
@@ -180,9 +174,9 @@ impl EarthTerms {
             0.0,
             -self.gamma * self.k_n,
             0.0,
-            self.gamma_lat * self.k_m,
+            d.gamma_lat * self.k_m,
             0.0,
-            -self.gamma_h,
+            -d.gamma_h,
         );
         let w = self.omega_ie_n.cross_matrix();
         g + w * w
