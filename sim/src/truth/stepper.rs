@@ -8,8 +8,9 @@
 //! first two derivatives at the interval ends only, where the truth is evaluated anyway
 //! (flat model: velocity, acceleration and jerk; full model: the geodetic rates and their
 //! derivatives, see the `geodetic` module), so the position costs no motion evaluation
-//! inside the interval. At h = 1/100 s and the fastest built-in motion (snake, 2.5 rad/s,
-//! |v^(6)| about 250 m/s^7) the error is below 1e-17 m per step. The full model's rates at
+//! inside the interval. On the built-in with the fastest motion (snake: 0.8 m/s, 35 deg
+//! weave of period 3.5 s, |v^(6)| up to 240 m/s^7; h = 1/120 s) the error is below 1e-17 m
+//! per step. The full model's rates at
 //! the end use a third-order Taylor prediction of the end position (error about
 //! snap * h^4 / 24 < 1e-11 m, which changes R_M + h by parts in 1e18).
 //!
