@@ -72,6 +72,7 @@ fn same_step(cached: f64, h: f64) -> bool {
 }
 
 /// Draws a vector of three independent standard normals (x, y, z order).
+#[inline]
 pub(crate) fn normal3(rng: &mut ChaCha8Rng) -> Vec3<Body> {
     let x: f64 = rng.sample(StandardNormal);
     let y: f64 = rng.sample(StandardNormal);
@@ -179,6 +180,7 @@ impl GaussMarkovTriad {
 
     /// The value at the next rate sample, `h` seconds after the previous one (ignored for the
     /// first sample, which is drawn from the stationary distribution).
+    #[inline]
     pub(crate) fn next_sample(&mut self, h: f64) -> Vec3<Body> {
         if !self.started {
             self.start();
@@ -236,6 +238,7 @@ impl RandomWalkTriad {
 
     /// The value at the next rate sample, `h` seconds after the previous one (zero at the first
     /// sample).
+    #[inline]
     pub(crate) fn next_sample(&mut self, h: f64) -> Vec3<Body> {
         if !self.started {
             self.started = true;
@@ -288,6 +291,7 @@ impl WhiteTriad {
         }
     }
     /// One rate sample at output rate `rate_hz`.
+    #[inline]
     pub(crate) fn next_sample(&mut self, rate_hz: f64) -> Vec3<Body> {
         if self.sigma.0 != rate_hz {
             self.sigma = (rate_hz, self.density * rate_hz.sqrt());

@@ -79,6 +79,7 @@ impl TriadStreams {
     }
 
     /// The parts at the next rate sample, `h` after the previous one.
+    #[inline]
     fn sample(&mut self, h: f64, rate_hz: f64) -> Parts {
         let z = Vec3::zeros();
         (
@@ -118,6 +119,7 @@ impl<'a> Output<'a> {
         }
     }
 
+    #[inline]
     fn sensed(&self, x: Vec3<Body>) -> Vec3<Body> {
         match &self.matrix {
             Some(c) => Vec3::from_vector(c * x.vector()),
@@ -126,6 +128,7 @@ impl<'a> Output<'a> {
     }
 
     /// A rate sample: `x` the ideal value, `extra` the g-sensitivity term.
+    #[inline]
     fn rate(&self, x: Vec3<Body>, extra: Option<Vec3<Body>>, p: Parts) -> Vec3<Body> {
         let mut y = self.sensed(x);
         if let Some(e) = extra {
