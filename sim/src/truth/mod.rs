@@ -392,7 +392,8 @@ mod tests {
 
     /// The sequential pass's NED columns against the ECEF conversion of its own geodetic
     /// positions, over many re-anchoring spans of the positions' Earth terms (a conversion
-    /// that used those first-order-updated terms would be off by up to 1e-7 m).
+    /// that used those first-order-updated terms fails it: off by 3e-7 m with 1024-step spans,
+    /// still above the 1e-8 m tolerance with 64).
     #[test]
     fn sequential_ned_is_the_conversion_of_the_geodetic_truth() {
         let s = crate::datasets::scenario("auv-t10").expect("built-in");
