@@ -109,7 +109,7 @@ impl<'a> Stepper<'a> {
             sensor: SensorNode::zeros(),
         };
         if sensors != Sensors::Off {
-            node.sensor = sensor_at(&bm, &pos, gravity, lever);
+            node.sensor = sensor_node(&bm, env(&terms_of(&pos), gravity), lever);
         }
         let next_bp = motion
             .breakpoints()
@@ -167,52 +167,64 @@ impl<'a> Stepper<'a> {
             }
         };
         if self.sensors != Sensors::Off {
-            next.sensor = sensor_at(bmb, &next.pos, self.gravity, self.lever);
-        }
-        if self.sensors == Sensors::SamplesAndIntegrals {
-            let (motion, hint) = (self.motion, &mut self.hint);
-            integrate_sensors(motion, hint, cur, next, self.gravity, self.lever, acc);
+            // the end's Earth terms serve its sample and the interval's integral
+            let terms = terms_of(&next.pos);
+            let env_b = env(&terms, self.gravity);
+            next.sensor = sensor_node(bmb, env_b, self.lever);
+            if self.sensors == Sensors::SamplesAndIntegrals {
+                let (motion, hint) = (self.motion, &mut self.hint);
+                integrate_sensors(motion, hint, cur, next, env_b, self.lever, acc);
+            }
         }
         self.cur = 1 - self.cur;
     }
 }
 
-/// The reference-point sensor node of body motion `bm` at position `pos`.
+/// The Earth terms at a full-model position (`None` on the flat model).
 #[inline]
-fn sensor_at(bm: &BodyMotion, pos: &Pos, gravity: f64, lever: bool) -> SensorNode {
+fn terms_of(pos: &Pos) -> Option<EarthTerms> {
     match pos {
-        Pos::Full(g) => sensor_node(bm, Env::Full(&EarthTerms::of(&g.point)), lever),
-        Pos::Flat(_) => sensor_node(bm, Env::Flat(gravity), lever),
+        Pos::Full(g) => Some(EarthTerms::of(&g.point)),
+        Pos::Flat(_) => None,
+    }
+}
+
+/// The sensor environment of Earth terms from [`terms_of`].
+#[inline]
+fn env(terms: &Option<EarthTerms>, gravity: f64) -> Env<'_> {
+    match terms {
+        Some(e) => Env::Full(e),
+        None => Env::Flat(gravity),
     }
 }
 
 /// Adds the Lobatto integral of the sensor node over the interval from node `a` to node `b`
-/// to `acc`.
+/// (whose environment is `env_b`) to `acc`.
 fn integrate_sensors(
     motion: &Motion,
     hint: &mut usize,
     a: &Node,
     b: &Node,
-    gravity: f64,
+    env_b: Env<'_>,
     lever: bool,
     acc: &mut SensorNode,
 ) {
     let (ta, h) = (a.bm.t, b.bm.t - a.bm.t);
     let bm1 = motion.body_motion(ta + NODES[0] * h, hint);
     let bm2 = motion.body_motion(ta + NODES[1] * h, hint);
-    let (s1, s2) = match (&a.pos, &b.pos) {
-        (Pos::Full(ga), Pos::Full(gb)) => {
-            let (ea, eb) = (EarthTerms::of(&ga.point), EarthTerms::of(&gb.point));
-            let e1 = EarthTerms::lerp(&ea, &eb, NODES[0]);
-            let e2 = EarthTerms::lerp(&ea, &eb, NODES[1]);
+    let (s1, s2) = match (terms_of(&a.pos), env_b) {
+        (Some(ea), Env::Full(eb)) => {
+            let e1 = EarthTerms::lerp(&ea, eb, NODES[0]);
+            let e2 = EarthTerms::lerp(&ea, eb, NODES[1]);
             (
                 sensor_node(&bm1, Env::Full(&e1), lever),
                 sensor_node(&bm2, Env::Full(&e2), lever),
             )
         }
+        // flat model (a full-model end implies a full-model start)
         _ => (
-            sensor_node(&bm1, Env::Flat(gravity), lever),
-            sensor_node(&bm2, Env::Flat(gravity), lever),
+            sensor_node(&bm1, env_b, lever),
+            sensor_node(&bm2, env_b, lever),
         ),
     };
     acc.add_scaled(&a.sensor, W_END * h);
