@@ -1,40 +1,99 @@
-//! Atomic file output: write to a temporary sibling, flush to disk, rename into place. A crash
-//! at any moment leaves either the old file (or none) or the complete new one.
+//! Atomic file output: write to a temporary sibling, flush it to disk, rename it into place,
+//! then flush the directory. A crash at any moment leaves either the old file (or none) or the
+//! complete new one, plus at most a hidden temporary file that [`is_temp_name`] recognises.
 
 use anyhow::{Context, Result};
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
 
-/// Writes `bytes` to `path` atomically (temporary sibling + fsync + rename).
+/// The marker every temporary name of this module carries (`.<name>.tmp-<pid>-<n>`).
+const TEMP_MARK: &str = ".tmp-";
+
+static COUNTER: AtomicU64 = AtomicU64::new(0);
+
+/// Writes `bytes` to `path` atomically (temporary sibling + fsync + rename + directory fsync).
 ///
 /// # Errors
 /// I/O failures, with the path in the message.
 pub fn write_file(path: &Path, bytes: &[u8]) -> Result<()> {
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    fs::create_dir_all(dir).with_context(|| format!("creating directory {}", dir.display()))?;
-    let tmp = temp_sibling(path);
-    {
-        let mut f = fs::File::create(&tmp)
+    write_with(path, |tmp| {
+        let mut f = fs::File::create(tmp)
             .with_context(|| format!("creating temporary file {}", tmp.display()))?;
         f.write_all(bytes)
-            .and_then(|_| f.sync_all())
-            .with_context(|| format!("writing {}", tmp.display()))?;
+            .with_context(|| format!("writing {}", tmp.display()))
+    })
+}
+
+/// Writes `path` atomically with `produce`, which creates the file at the temporary path it is
+/// given; the temporary file is then synced, renamed over `path` and the directory synced. On
+/// failure the temporary file is removed and `path` is untouched.
+///
+/// # Errors
+/// Whatever `produce` returns; I/O failures naming the file.
+pub fn write_with(path: &Path, produce: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
+    let dir = parent_of(path);
+    fs::create_dir_all(&dir).with_context(|| format!("creating directory {}", dir.display()))?;
+    let tmp = temp_sibling(path);
+    let result = produce(&tmp)
+        .and_then(|()| {
+            fs::File::open(&tmp)
+                .and_then(|f| f.sync_all())
+                .with_context(|| format!("flushing {}", tmp.display()))
+        })
+        .and_then(|()| {
+            fs::rename(&tmp, path).with_context(|| format!("renaming into {}", path.display()))
+        });
+    if result.is_err() {
+        let _ = fs::remove_file(&tmp);
+        return result;
     }
-    fs::rename(&tmp, path).with_context(|| format!("renaming into {}", path.display()))?;
+    sync_dir(&dir)
+}
+
+/// Flushes a directory's entries (the renames into it) to disk.
+///
+/// # Errors
+/// I/O failures naming the directory.
+#[cfg(unix)]
+pub fn sync_dir(dir: &Path) -> Result<()> {
+    fs::File::open(dir)
+        .and_then(|f| f.sync_all())
+        .with_context(|| format!("flushing directory {}", dir.display()))
+}
+
+/// Flushes a directory's entries to disk (a no-op where directories cannot be opened; the
+/// rename is still atomic).
+///
+/// # Errors
+/// None on this platform.
+#[cfg(not(unix))]
+pub fn sync_dir(_dir: &Path) -> Result<()> {
     Ok(())
 }
 
-/// The temporary sibling path used while writing `path`.
+/// The directory a path lives in (`.` for a bare file name).
+pub fn parent_of(path: &Path) -> PathBuf {
+    match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    }
+}
+
+/// A fresh temporary sibling path for writing `path` (unique within the process).
 pub fn temp_sibling(path: &Path) -> PathBuf {
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| "out".into());
-    path.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
+    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+    path.with_file_name(format!(".{name}{TEMP_MARK}{}-{n}", std::process::id()))
+}
+
+/// Whether a file name is one of this module's temporary names.
+pub fn is_temp_name(name: &str) -> bool {
+    name.starts_with('.') && name.contains(TEMP_MARK)
 }
 
 #[cfg(test)]
@@ -53,5 +112,30 @@ mod tests {
             .map(|e| e.unwrap().file_name())
             .collect();
         assert_eq!(names.len(), 1);
+    }
+
+    #[test]
+    fn write_with_removes_the_temporary_file_when_the_producer_fails() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("b.csv");
+        fs::write(&p, b"old").unwrap();
+        let err = write_with(&p, |tmp| {
+            fs::write(tmp, b"half").unwrap();
+            anyhow::bail!("producer failed")
+        })
+        .unwrap_err();
+        assert!(err.to_string().contains("producer failed"));
+        assert_eq!(fs::read_to_string(&p).unwrap(), "old");
+        assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    #[test]
+    fn temporary_names_are_recognised_and_unique() {
+        let p = Path::new("dir/x.json");
+        let (a, b) = (temp_sibling(p), temp_sibling(p));
+        assert_ne!(a, b);
+        let name = a.file_name().unwrap().to_string_lossy().into_owned();
+        assert!(is_temp_name(&name), "{name}");
+        assert!(!is_temp_name("x.json") && !is_temp_name(".hidden"));
     }
 }

@@ -46,9 +46,12 @@ pub struct SimulateArgs {
     /// Override the scenario's master seed.
     #[arg(long)]
     pub seed: Option<u64>,
-    /// Output directory (must not exist, or be empty).
+    /// Output directory: new, empty, or an earlier `simulate` output (with --force).
     #[arg(long, required_unless_present = "list")]
     pub out: Option<PathBuf>,
+    /// Replace an earlier output of this command (only the files its manifest lists).
+    #[arg(long)]
+    pub force: bool,
     /// Also write the error-free IMU of each sensor (`imu-<name>-ideal.csv`).
     #[arg(long)]
     pub ideal: bool,
@@ -107,6 +110,9 @@ pub struct NavigateArgs {
     /// Output CSV (truth schema).
     #[arg(long)]
     pub out: PathBuf,
+    /// Replace an existing output file (never one of the inputs).
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Arguments of `evaluate`.
@@ -142,6 +148,9 @@ pub struct ExportArgs {
     /// Output file.
     #[arg(long)]
     pub out: PathBuf,
+    /// Replace an existing output file (never one of the inputs).
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Trainable methods.
@@ -173,9 +182,12 @@ pub struct TrainArgs {
     /// Master seed.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Output model directory.
+    /// Output model directory: new, empty, or an earlier `train` output (with --force).
     #[arg(long)]
     pub out: PathBuf,
+    /// Replace an earlier output of this command (only the files its manifest lists).
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Parts of the study `reproduce` can be restricted to.
@@ -205,7 +217,7 @@ pub struct ReproduceArgs {
     /// Master seed.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Output report directory.
+    /// Output report directory: new, empty, or an earlier `reproduce` output (continued).
     #[arg(long, default_value = "pidr-report")]
     pub out: PathBuf,
     /// Worker threads for the parallel parts (default: all cores).
@@ -253,7 +265,10 @@ pub struct ReportArgs {
     /// A results directory written by `reproduce` (its `results/` folder or the report dir).
     #[arg(long)]
     pub results: PathBuf,
-    /// Output report directory.
+    /// Output report directory: new, empty, or an earlier `report` output (with --force).
     #[arg(long)]
     pub out: PathBuf,
+    /// Replace an earlier output of this command (only the files its manifest lists).
+    #[arg(long)]
+    pub force: bool,
 }

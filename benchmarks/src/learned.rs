@@ -40,17 +40,17 @@ pub fn navigate_with_model(
             } else {
                 pidr::ModelKind::MorpiPinn
             };
-            let m = pidr::TrainedModel::load_any(model)
+            let mut m = pidr::TrainedModel::load_any(model)
                 .with_context(|| format!("loading {}", model.display()))?;
             expect(&m, kind)?;
             // the network maps (t - t0, f, w) to the state; it uses no initial state
-            Ok(m.predict(imu)?)
+            Ok(m.navigate_checked(imu, initial)?)
         }
         Method::PidrEkf => {
             let cfg = pidr::PidrEkfConfig::from_toml_str(config.unwrap_or(""))?;
             let mut f = pidr::PidrEkf::load(model, cfg)
                 .with_context(|| format!("loading {}", model.display()))?;
-            let est = f.navigate(imu, initial)?;
+            let est = f.navigate_checked(imu, initial)?;
             if let Some(Ok(Some(nis))) = f.last_run().map(|r| r.nis_summary()) {
                 eprintln!("PiDR-EKF NIS: {nis:?}");
             }
@@ -124,7 +124,7 @@ pub fn run_pidr_ekf(
     let source = |imu: &[ImuSample]| model.predict(imu);
     let mut filter = pidr::PidrEkf::new(source, cfg, noise)?;
     let est = filter
-        .navigate(&rec.imu, &rec.initial())
+        .navigate_checked(&rec.imu, &rec.initial())
         .with_context(|| format!("PiDR-EKF on {}", rec.name))?;
     crate::experiments::methods::score(crate::experiments::methods::names::PIDR_EKF, rec, &est)
 }

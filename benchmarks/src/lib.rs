@@ -9,4 +9,5 @@ pub mod commands;
 pub mod experiments;
 pub mod export;
 pub mod learned;
+pub mod output;
 pub mod sweep;

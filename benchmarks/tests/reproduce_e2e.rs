@@ -127,6 +127,7 @@ fn reproduce_on_a_reduced_profile_writes_every_table_figure_and_the_html() {
     reproduce::report(ReportArgs {
         results: out.clone(),
         out: again.clone(),
+        force: false,
     })
     .unwrap();
     assert_eq!(

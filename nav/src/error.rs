@@ -28,6 +28,16 @@ pub enum Error {
         /// When \[s\].
         t: f64,
     },
+    /// A navigation solution that cannot be physical (see [`crate::plausibility`]).
+    #[error("implausible navigation solution at epoch {index} (t = {t} s): {what}")]
+    Implausible {
+        /// Index of the pose in the solution.
+        index: usize,
+        /// Its time \[s\].
+        t: f64,
+        /// What is wrong, with the value.
+        what: String,
+    },
     /// A parameter is outside its allowed range.
     #[error("invalid {field} = {value}: {allowed}")]
     InvalidParameter {

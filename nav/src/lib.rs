@@ -40,6 +40,7 @@ pub mod euler;
 pub mod frames;
 pub mod imu;
 pub mod navigator;
+pub mod plausibility;
 pub mod rates;
 pub mod so3;
 pub mod state;

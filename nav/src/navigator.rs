@@ -47,6 +47,17 @@ pub trait Navigator {
     /// Empty or non-monotonic input, non-finite states, or a method-specific failure
     /// ([`crate::Error::Method`]).
     fn navigate(&mut self, imu: &[ImuSample], initial: &PoseSample) -> Result<Trajectory>;
+
+    /// [`Navigator::navigate`], then [`crate::plausibility::check_solution`]: what the suite
+    /// runs, so that a blown-up solution is an error instead of a number.
+    ///
+    /// # Errors
+    /// As [`Navigator::navigate`], and [`crate::Error::Implausible`].
+    fn navigate_checked(&mut self, imu: &[ImuSample], initial: &PoseSample) -> Result<Trajectory> {
+        let solution = self.navigate(imu, initial)?;
+        crate::plausibility::check_solution(imu, initial, &solution)?;
+        Ok(solution)
+    }
 }
 
 /// Checks that an IMU stream is non-empty, finite and strictly increasing in time.

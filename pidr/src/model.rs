@@ -1,22 +1,26 @@
 //! A trained network: inference on unseen IMU streams, the [`nav::Navigator`] implementation
-//! and checkpoints (candle-nn `VarMap` safetensors plus JSON metadata beside it).
+//! and checkpoints (safetensors weights plus JSON metadata beside them).
 //!
 //! A checkpoint is a directory with `model.safetensors` (tensors `layer{l}.weight` of shape
-//! (in, out) and `layer{l}.bias` of shape (out)) and `model.json` (format tag, model kind,
-//! resolved config, normalisation statistics, network shape).
+//! (in, out) and `layer{l}.bias` of shape (out), f32) and `model.json` (format tag, model kind,
+//! resolved config, normalisation statistics, network shape, and the SHA-256 of the weight
+//! file). Loading checks the digest before reading a byte of the weights, then the exact set of
+//! tensor names, their shapes and dtypes, and that every weight is finite: a checkpoint that
+//! was corrupted, truncated or swapped is refused instead of navigating.
 
 use crate::config::{PidrConfig, PidrSpec};
 use crate::error::{CandleContext, Error, Result};
 use crate::layout::{from_network_row, to_network_row, ModelKind, Normalisation};
 use crate::mlp::{InferenceWeights, MlpShape};
-use candle_core::{DType, Device, Tensor, Var};
-use candle_nn::VarMap;
+use candle_core::{DType, Device, Tensor};
 use nav::{ImuSample, PoseSample, Trajectory};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// Format tag written into `model.json`.
-pub const CHECKPOINT_FORMAT: &str = "pidr-checkpoint-v1";
+pub const CHECKPOINT_FORMAT: &str = "pidr-checkpoint-v2";
+/// File name of the weights inside a checkpoint directory.
+pub const WEIGHTS_FILE: &str = "model.safetensors";
 /// Rows per inference chunk (bounds memory on long streams).
 const INFERENCE_CHUNK: usize = 8192;
 
@@ -31,6 +35,8 @@ struct Meta {
     output_dim: usize,
     config: PidrSpec,
     normalisation: Normalisation,
+    /// SHA-256 of `model.safetensors` (lower-case hex).
+    weights_sha256: String,
 }
 
 /// A trained PiDR or MoRPI-PINN network with its training statistics and configuration.
@@ -146,26 +152,21 @@ impl TrainedModel {
             path: dir.to_path_buf(),
             source,
         })?;
-        let map = VarMap::new();
-        {
-            let mut data = map
-                .data()
-                .lock()
-                .map_err(|_| io_other(dir, "VarMap lock poisoned"))?;
-            for (l, (w, b)) in self.weights.layers.iter().enumerate() {
-                let b = b.flatten_all().ctx("checkpoint")?;
-                data.insert(
-                    MlpShape::tensor_name(l, false),
-                    Var::from_tensor(w).ctx("checkpoint")?,
-                );
-                data.insert(
-                    MlpShape::tensor_name(l, true),
-                    Var::from_tensor(&b).ctx("checkpoint")?,
-                );
-            }
+        let mut tensors: Vec<(String, Tensor)> = Vec::new();
+        for (l, (w, b)) in self.weights.layers.iter().enumerate() {
+            tensors.push((MlpShape::tensor_name(l, false), w.clone()));
+            tensors.push((
+                MlpShape::tensor_name(l, true),
+                b.flatten_all().ctx("checkpoint")?,
+            ));
         }
-        map.save(dir.join("model.safetensors"))
-            .ctx("writing model.safetensors")?;
+        let bytes = safetensors::serialize(tensors, None)
+            .map_err(|e| io_other(dir, &format!("serialising {WEIGHTS_FILE}: {e}")))?;
+        let weights_path = dir.join(WEIGHTS_FILE);
+        std::fs::write(&weights_path, &bytes).map_err(|source| Error::Io {
+            path: weights_path,
+            source,
+        })?;
         let s = self.weights.shape;
         let meta = Meta {
             format: CHECKPOINT_FORMAT.into(),
@@ -176,6 +177,7 @@ impl TrainedModel {
             output_dim: s.output_dim,
             config: self.config.to_spec(),
             normalisation: self.norm.clone(),
+            weights_sha256: sha256_hex(&bytes),
         };
         let path = dir.join("model.json");
         let text = serde_json::to_string_pretty(&meta).map_err(|source| Error::Json {
@@ -278,46 +280,67 @@ impl TrainedModel {
             return Err(bad("normalisation belongs to another model kind".into()));
         }
         meta.normalisation.check().map_err(bad)?;
-        let mut map = VarMap::new();
-        let dev = Device::Cpu;
+        let weights_path = dir.join(WEIGHTS_FILE);
+        let bytes = std::fs::read(&weights_path).map_err(|source| Error::Io {
+            path: weights_path.clone(),
+            source,
+        })?;
+        let digest = sha256_hex(&bytes);
+        if digest != meta.weights_sha256 {
+            return Err(bad(format!(
+                "{WEIGHTS_FILE} has SHA-256 {digest} but model.json records {}: the weights were \
+                 changed or corrupted after training",
+                meta.weights_sha256
+            )));
+        }
+        let stored = candle_core::safetensors::load_buffer(&bytes, &Device::Cpu).map_err(|e| {
+            bad(format!(
+                "{WEIGHTS_FILE} is not a readable safetensors file: {e}"
+            ))
+        })?;
+        let mut flat = Vec::with_capacity(shape.n_linear() * 2);
+        let mut expected_names = Vec::new();
         for l in 0..shape.n_linear() {
             let (i, o) = shape.layer_dims(l);
-            map.get(
-                (i, o),
-                &MlpShape::tensor_name(l, false),
-                candle_nn::Init::Const(0.0),
-                DType::F32,
-                &dev,
-            )
-            .ctx("checkpoint layout")?;
-            map.get(
-                o,
-                &MlpShape::tensor_name(l, true),
-                candle_nn::Init::Const(0.0),
-                DType::F32,
-                &dev,
-            )
-            .ctx("checkpoint layout")?;
-        }
-        map.load(dir.join("model.safetensors"))
-            .ctx("reading model.safetensors")?;
-        let data = map
-            .data()
-            .lock()
-            .map_err(|_| io_other(dir, "VarMap lock poisoned"))?;
-        let mut flat = Vec::with_capacity(shape.n_linear() * 2);
-        for l in 0..shape.n_linear() {
-            for bias in [false, true] {
+            for (bias, dims) in [(false, vec![i, o]), (true, vec![o])] {
                 let name = MlpShape::tensor_name(l, bias);
-                let t = data
+                let t = stored
                     .get(&name)
                     .ok_or_else(|| bad(format!("tensor {name} is missing")))?;
-                flat.push(t.as_tensor().flatten_all().ctx("checkpoint")?);
+                if t.dtype() != DType::F32 || t.dims() != dims.as_slice() {
+                    return Err(bad(format!(
+                        "tensor {name} is {:?} {:?}, expected F32 {dims:?}",
+                        t.dtype(),
+                        t.dims()
+                    )));
+                }
+                let values = t.flatten_all().ctx("checkpoint")?;
+                let host: Vec<f32> = values.to_vec1().ctx("checkpoint")?;
+                if let Some(k) = host.iter().position(|v| !v.is_finite()) {
+                    return Err(bad(format!(
+                        "tensor {name} holds a non-finite weight ({} at flat index {k})",
+                        host[k]
+                    )));
+                }
+                flat.push(values);
+                expected_names.push(name);
             }
+        }
+        if let Some(extra) = stored.keys().find(|k| !expected_names.contains(k)) {
+            return Err(bad(format!("unexpected tensor {extra}")));
         }
         let params = Tensor::cat(&flat, 0).ctx("checkpoint")?;
         Self::from_parts(meta.kind, config, meta.normalisation, shape, &params)
     }
+}
+
+/// Lower-case hex SHA-256 of `bytes`.
+fn sha256_hex(bytes: &[u8]) -> String {
+    use sha2::Digest;
+    sha2::Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
 }
 
 fn io_other(dir: &Path, what: &str) -> Error {

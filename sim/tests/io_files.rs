@@ -130,18 +130,26 @@ fn run_directory_holds_every_file_and_a_consistent_manifest() {
 }
 
 #[test]
-fn run_directory_is_replaced_whole() {
+fn run_directory_is_never_written_over_existing_files() {
     let s = small_scenario();
     let out = sim::simulate(&s, 0).expect("simulates");
     let root = tempfile::tempdir().expect("tempdir");
     let dir = root.path().join("run");
-    write_run(&dir, &out, &s, true).expect("writes");
-    write_run(&dir, &out, &s, false).expect("rewrites");
-    assert!(
-        !dir.join("imu-a-ideal.csv").exists(),
-        "old files must not survive"
+    std::fs::create_dir(&dir).expect("creates");
+    std::fs::write(dir.join("thesis.tex"), "precious").expect("writes");
+    let err = write_run(&dir, &out, &s, false).expect_err("must refuse");
+    assert!(matches!(err, Error::InvalidParameter { .. }), "{err:?}");
+    assert_eq!(
+        std::fs::read_to_string(dir.join("thesis.tex")).expect("kept"),
+        "precious"
     );
+    assert_eq!(std::fs::read_dir(&dir).expect("lists").count(), 1);
     assert_eq!(std::fs::read_dir(root.path()).expect("lists").count(), 1);
+    // an empty directory is filled
+    let empty = root.path().join("empty");
+    std::fs::create_dir(&empty).expect("creates");
+    write_run(&empty, &out, &s, false).expect("writes into an empty directory");
+    assert!(empty.join("manifest.json").is_file());
 }
 
 #[test]

@@ -31,6 +31,10 @@ pub fn align_start(imu: &[ImuSample], gt: &[PoseSample]) -> Result<(Vec<ImuSampl
 /// # Errors
 /// Bad files or config (named), a method failure, or a missing `--model` for learned methods.
 pub fn run(args: NavigateArgs) -> Result<()> {
+    let mut inputs: Vec<&std::path::Path> = vec![&args.imu, &args.gt];
+    inputs.extend(args.config.as_deref());
+    inputs.extend(args.model.as_deref());
+    crate::output::check_output_file(&args.out, &inputs, args.force)?;
     let imu = sim::io::read_imu(&args.imu)
         .with_context(|| format!("reading IMU {}", args.imu.display()))?;
     let gt = sim::io::read_poses(&args.gt)
@@ -60,7 +64,7 @@ pub fn run(args: NavigateArgs) -> Result<()> {
             let config = spec.validate()?;
             let method: baselines::Method = cli_name(args.method).parse()?;
             let mut nav = config.baseline(method, None)?;
-            nav.navigate(&imu, &initial)?
+            nav.navigate_checked(&imu, &initial)?
         }
         Method::Pidr | Method::PidrEkf | Method::MorpiPinn => {
             let Some(model) = &args.model else {
@@ -92,15 +96,10 @@ pub fn write_poses_atomic(
     poses: &[PoseSample],
     geodetic: bool,
 ) -> Result<()> {
-    let tmp = crate::atomic::temp_sibling(path);
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-    }
-    if let Err(e) = sim::io::write_poses(&tmp, poses, geodetic) {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(e).with_context(|| format!("writing {}", path.display()));
-    }
-    std::fs::rename(&tmp, path).with_context(|| format!("renaming into {}", path.display()))
+    crate::atomic::write_with(path, |tmp| {
+        sim::io::write_poses(tmp, poses, geodetic)
+            .with_context(|| format!("writing {}", path.display()))
+    })
 }
 
 /// The command-line name of a method.

@@ -2,14 +2,17 @@
 //! re-renders a report from stored results.
 //!
 //! Each finished part is stored atomically as `results/part-<name>.json` (with the profile hash
-//! and seed); a run interrupted part-way and started again with the same profile and seed
-//! reuses the stored parts and computes only the missing ones.
+//! and seed); a run interrupted part-way (even by SIGKILL) and started again with the same
+//! profile and seed reuses the stored parts and computes only the missing ones. The report is
+//! rendered into a staging folder and moved into place at the end (see [`crate::output`]), so a
+//! run killed while writing it leaves the earlier report or none, never a mixture.
 
 use crate::cli::{Part, ReportArgs, ReproduceArgs};
 use crate::experiments::profile::Profile;
 use crate::experiments::results::{PartResults, StudyResults, RESULTS_VERSION};
 use crate::experiments::study::{hex, Study};
 use crate::experiments::{parts, render};
+use crate::output::{OutputDir, Reuse};
 use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
@@ -78,9 +81,9 @@ pub fn run(args: ReproduceArgs) -> Result<()> {
             .filter(|p| args.only.contains(p))
             .collect()
     };
+    let profile_path = Path::new(&args.profile);
+    let mut out = OutputDir::claim(&args.out, "reproduce", Reuse::Continue, &[profile_path])?;
     let results_dir = args.out.join("results");
-    std::fs::create_dir_all(&results_dir)
-        .with_context(|| format!("creating {}", results_dir.display()))?;
     let start = Instant::now();
     let progress = std::io::stderr().is_terminal();
     let mut study = Study::new(profile.clone(), args.seed, progress);
@@ -88,6 +91,7 @@ pub fn run(args: ReproduceArgs) -> Result<()> {
     let mut timing = Vec::new();
     for p in wanted {
         let name = part_name(p);
+        let rel = format!("results/part-{name}.json");
         let path = results_dir.join(format!("part-{name}.json"));
         if let Some(stored) = load_stored(&path, &profile_sha, args.seed) {
             eprintln!("reusing stored results of part {name} ({})", path.display());
@@ -110,7 +114,8 @@ pub fn run(args: ReproduceArgs) -> Result<()> {
             crate_version: env!("CARGO_PKG_VERSION").into(),
             part,
         };
-        crate::atomic::write_file(&path, serde_json::to_string(&stored)?.as_bytes())?;
+        eprintln!("storing part {name}");
+        out.write_in_place(&rel, serde_json::to_string(&stored)?.as_bytes())?;
         eprintln!("part {name} done in {:.1} s", stored.part.wall_s);
         timing.push((name, stored.part.wall_s, false));
         done.push(stored.part);
@@ -126,11 +131,15 @@ pub fn run(args: ReproduceArgs) -> Result<()> {
         parts: done,
         wall_s: wall,
     };
+    let staging = out.staging()?.to_path_buf();
     crate::atomic::write_file(
-        &results_dir.join("study.json"),
+        &staging.join("results").join("study.json"),
         serde_json::to_string(&results)?.as_bytes(),
     )?;
-    crate::atomic::write_file(&results_dir.join("profile.toml"), profile.text.as_bytes())?;
+    crate::atomic::write_file(
+        &staging.join("results").join("profile.toml"),
+        profile.text.as_bytes(),
+    )?;
     let manifest = Manifest {
         crate_version: env!("CARGO_PKG_VERSION"),
         profile: &profile.name,
@@ -140,11 +149,9 @@ pub fn run(args: ReproduceArgs) -> Result<()> {
         wall_s: wall,
         threads: rayon::current_num_threads(),
     };
-    crate::atomic::write_file(
-        &args.out.join("manifest.json"),
-        serde_json::to_string_pretty(&manifest)?.as_bytes(),
-    )?;
-    render::write_report(&results, &args.out)?;
+    eprintln!("writing the report");
+    render::write_report(&results, &staging)?;
+    out.commit(details_of(&manifest)?)?;
     eprintln!(
         "report written to {} ({:.0} s)",
         args.out.join("index.html").display(),
@@ -189,10 +196,33 @@ pub fn report(args: ReportArgs) -> Result<()> {
         path.display(),
         results.version
     );
-    render::write_report(&results, &args.out)?;
+    let out = OutputDir::claim(
+        &args.out,
+        "report",
+        Reuse::Replace { force: args.force },
+        &[path],
+    )?;
+    let staging = out.staging()?.to_path_buf();
+    // the results travel with the report, so that it can itself be re-rendered
+    crate::atomic::write_file(&staging.join("results").join("study.json"), text.as_bytes())?;
+    render::write_report(&results, &staging)?;
+    let mut details = serde_json::Map::new();
+    details.insert("crate_version".into(), env!("CARGO_PKG_VERSION").into());
+    details.insert("results".into(), path.display().to_string().into());
+    details.insert("profile".into(), results.profile.clone().into());
+    details.insert("seed".into(), results.seed.into());
+    out.commit(details)?;
     eprintln!(
         "report written to {}",
         args.out.join("index.html").display()
     );
     Ok(())
+}
+
+/// A serialisable record as the command-specific fields of a manifest.
+fn details_of<T: Serialize>(value: &T) -> Result<serde_json::Map<String, serde_json::Value>> {
+    match serde_json::to_value(value)? {
+        serde_json::Value::Object(m) => Ok(m),
+        _ => anyhow::bail!("a manifest record must be a JSON object"),
+    }
 }

@@ -1,6 +1,7 @@
 //! `pidr-bench simulate`: one scenario into truth, IMU and GT files.
 
 use crate::cli::SimulateArgs;
+use crate::output::{OutputDir, Reuse, MANIFEST_FILE};
 use anyhow::{Context, Result};
 use sim::Scenario;
 use std::path::Path;
@@ -42,7 +43,8 @@ pub fn listing() -> String {
 /// Runs `simulate`.
 ///
 /// # Errors
-/// Bad scenario, bad output directory, I/O failure; nothing partial is left on failure.
+/// Bad scenario, an output directory that is not ours (see [`crate::output`]), I/O failure;
+/// nothing partial is left on failure.
 pub fn run(args: SimulateArgs) -> Result<()> {
     if args.list {
         print!("{}", listing());
@@ -57,8 +59,23 @@ pub fn run(args: SimulateArgs) -> Result<()> {
     }
     let output = sim::simulate(&scenario, 0)
         .with_context(|| format!("simulating scenario {}", scenario.name()))?;
-    sim::io::write_run(out, &output, &scenario, args.ideal)
+    let scenario_file = Path::new(name);
+    let dir = OutputDir::claim(
+        out,
+        "simulate",
+        Reuse::Replace { force: args.force },
+        &[scenario_file],
+    )?;
+    let staging = dir.staging()?.to_path_buf();
+    sim::io::write_run(&staging, &output, &scenario, args.ideal)
         .with_context(|| format!("writing {}", out.display()))?;
+    // the run's own manifest (seed, scenario hash, ...) becomes the directory's manifest
+    let manifest_path = staging.join(MANIFEST_FILE);
+    let details = match serde_json::from_str(&std::fs::read_to_string(&manifest_path)?)? {
+        serde_json::Value::Object(m) => m,
+        _ => anyhow::bail!("{}: not a JSON object", manifest_path.display()),
+    };
+    dir.commit(details)?;
     eprintln!(
         "simulated {} (seed {}, {} IMU(s), {} epochs) into {}",
         scenario.name(),

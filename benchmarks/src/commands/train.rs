@@ -3,6 +3,7 @@
 
 use crate::cli::{TrainArgs, TrainMethod};
 use crate::experiments::data::{load_dataset, TrajectoryRecord};
+use crate::output::{OutputDir, Reuse};
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use nav::PoseSample;
@@ -96,6 +97,17 @@ pub fn run(args: TrainArgs) -> Result<()> {
     };
     config.training.seed = args.seed;
     let path = Path::new(&args.dataset);
+    let mut inputs: Vec<&Path> = vec![path];
+    if let Some(c) = &args.config {
+        inputs.push(c);
+    }
+    // refuse a bad --out before the training, not after it
+    crate::output::check_dir(
+        &args.out,
+        "train",
+        Reuse::Replace { force: args.force },
+        &inputs,
+    )?;
     let data = if path.is_dir() {
         from_dir(path, &args.train)?
     } else {
@@ -129,22 +141,26 @@ pub fn run(args: TrainArgs) -> Result<()> {
         curve.push('\n');
     })?;
     bar.finish_and_clear();
-    // write into a temporary sibling, then rename: no partial model directory
-    let tmp = crate::atomic::temp_sibling(&args.out);
-    let _ = std::fs::remove_dir_all(&tmp);
+    let dir = OutputDir::claim(
+        &args.out,
+        "train",
+        Reuse::Replace { force: args.force },
+        &inputs,
+    )?;
+    let staging = dir.staging()?.to_path_buf();
     model
-        .save(&tmp)
-        .with_context(|| format!("saving the model into {}", tmp.display()))?;
-    crate::atomic::write_file(&tmp.join("loss_curve.csv"), curve.as_bytes())?;
+        .save(&staging)
+        .with_context(|| format!("saving the model into {}", args.out.display()))?;
+    crate::atomic::write_file(&staging.join("loss_curve.csv"), curve.as_bytes())?;
     if kind == ModelKind::Pidr {
-        pidr::pidr_ekf::measurement_noise_from_training(&model, &data)?.save(&tmp)?;
+        pidr::pidr_ekf::measurement_noise_from_training(&model, &data)?.save(&staging)?;
     }
-    if args.out.exists() {
-        std::fs::remove_dir_all(&args.out)
-            .with_context(|| format!("replacing {}", args.out.display()))?;
-    }
-    std::fs::rename(&tmp, &args.out)
-        .with_context(|| format!("renaming into {}", args.out.display()))?;
+    let mut details = serde_json::Map::new();
+    details.insert("method".into(), kind.name().into());
+    details.insert("dataset".into(), args.dataset.clone().into());
+    details.insert("seed".into(), args.seed.into());
+    details.insert("crate_version".into(), env!("CARGO_PKG_VERSION").into());
+    dir.commit(details)?;
     eprintln!(
         "trained {} on {} trajectories: {} steps in {:.1} s ({:.2} ms/step), stop: {:?}; model in {}",
         kind.name(),

@@ -153,7 +153,7 @@ pub fn run_baseline(
 ) -> Result<Evaluation> {
     let mut nav: Baseline = config.baseline(method, morpi_gain)?;
     let est = nav
-        .navigate(&rec.imu, &rec.initial())
+        .navigate_checked(&rec.imu, &rec.initial())
         .with_context(|| format!("{display} on {}", rec.name))?;
     match &nav {
         Baseline::Morpi(m) => {
@@ -178,6 +178,11 @@ pub fn run_model(
 ) -> Result<Evaluation> {
     let est = model
         .predict(&rec.imu)
+        .map_err(anyhow::Error::from)
+        .and_then(|est| {
+            nav::plausibility::check_solution(&rec.imu, &rec.initial(), &est)?;
+            Ok(est)
+        })
         .with_context(|| format!("{display} on {}", rec.name))?;
     score(display, rec, &est)
 }

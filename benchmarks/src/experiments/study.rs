@@ -94,6 +94,9 @@ impl Study {
             .map(|r| r.training_data())
             .collect::<Result<Vec<_>>>()?;
         let bar = self.bar(label, config.training.max_epochs as u64);
+        if !self.progress {
+            eprintln!("training {label} ...");
+        }
         let start = Instant::now();
         let (model, report) = pidr::train(&config, kind, &data, |e| {
             bar.set_position(e.epoch as u64 + 1);

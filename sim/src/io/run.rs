@@ -106,11 +106,12 @@ fn write_contents(
 ///
 /// Atomic: everything is written into a hidden temporary sibling directory that is renamed to
 /// `dir` at the end; on failure it is removed and `dir` is untouched, so no partial output
-/// directory is ever left. An existing `dir` is replaced (moved aside, then removed after the
-/// new one is in place).
+/// directory is ever left. `dir` must not exist or be empty: a run is never written over
+/// files, so nothing of anyone else's can be lost.
 ///
 /// # Errors
-/// [`Error::InvalidParameter`] if `out` is not a run of `scenario` or `dir` has no file name;
+/// [`Error::InvalidParameter`] if `out` is not a run of `scenario`, `dir` has no file name or
+/// `dir` is a non-empty directory;
 /// [`Error::Io`] naming the file that could not be written.
 pub fn write_run(
     dir: &Path,
@@ -140,6 +141,19 @@ pub fn write_run(
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
     };
+    if dir.exists() {
+        let empty = std::fs::read_dir(dir)
+            .map_err(io_err(dir))?
+            .next()
+            .is_none();
+        if !empty {
+            return Err(crate::validate::invalid(
+                "dir",
+                dir.display(),
+                "a directory that does not exist yet or is empty (a run is never written over other files)",
+            ));
+        }
+    }
     let suffix = unique_suffix();
     let tmp = parent.join(format!(".{name}.tmp-{suffix}"));
     std::fs::create_dir(&tmp).map_err(io_err(&tmp))?;
@@ -147,19 +161,13 @@ pub fn write_run(
         let _ = std::fs::remove_dir_all(&tmp);
         return Err(e);
     }
-    if dir.exists() {
-        let old = parent.join(format!(".{name}.old-{suffix}"));
-        if let Err(e) = std::fs::rename(dir, &old) {
-            let _ = std::fs::remove_dir_all(&tmp);
-            return Err(io_err(dir)(e));
-        }
-        if let Err(e) = std::fs::rename(&tmp, dir) {
-            let _ = std::fs::rename(&old, dir);
-            let _ = std::fs::remove_dir_all(&tmp);
-            return Err(io_err(dir)(e));
-        }
-        std::fs::remove_dir_all(&old).map_err(io_err(&old))?;
-    } else if let Err(e) = std::fs::rename(&tmp, dir) {
+    let outcome = if dir.exists() {
+        // an empty directory is replaced by the finished one; anything else is refused above
+        std::fs::remove_dir(dir).and_then(|()| std::fs::rename(&tmp, dir))
+    } else {
+        std::fs::rename(&tmp, dir)
+    };
+    if let Err(e) = outcome {
         let _ = std::fs::remove_dir_all(&tmp);
         return Err(io_err(dir)(e));
     }
