@@ -4,8 +4,8 @@
 //! Each finished part is stored atomically as `results/part-<name>.json` (with the profile hash
 //! and seed); a run interrupted part-way (even by SIGKILL) and started again with the same
 //! profile and seed reuses the stored parts and computes only the missing ones. The report is
-//! rendered into a staging folder and moved into place at the end (see [`crate::output`]), so a
-//! run killed while writing it leaves the earlier report or none, never a mixture.
+//! rendered into a staging folder and moved into place at the end behind an incomplete manifest
+//! (see [`crate::output`]), so a run killed while writing it is finished by the next run.
 
 use crate::cli::{Part, ReportArgs, ReproduceArgs};
 use crate::experiments::profile::Profile;
@@ -174,6 +174,8 @@ fn load_stored(path: &Path, profile_sha: &str, seed: u64) -> Option<PartResults>
 /// # Errors
 /// A missing or malformed results file (named), or a rendering failure.
 pub fn report(args: ReportArgs) -> Result<()> {
+    let reuse = Reuse::Replace { force: args.force };
+    crate::output::check_dir(&args.out, "report", reuse, &[&args.results])?;
     let candidates = [
         args.results.join("results").join("study.json"),
         args.results.join("study.json"),

@@ -42,6 +42,12 @@ pub fn merge<P: AsRef<Path>>(shard_dirs: &[P], out_dir: &Path) -> Result<MergeOu
             allowed: "at least one shard output directory".into(),
         });
     };
+    if !store::is_blank(out_dir)? {
+        return Err(Error::OutDirNotEmpty {
+            path: out_dir.to_path_buf(),
+            hint: "merge writes a new directory; choose one that is missing or empty".into(),
+        });
+    }
     let reference = Manifest::read(first_dir)?;
     let mut this_engine = reference.clone();
     this_engine.engine_version = super::ENGINE_VERSION.to_owned();
@@ -89,12 +95,6 @@ pub fn merge<P: AsRef<Path>>(shard_dirs: &[P], out_dir: &Path) -> Result<MergeOu
         });
     }
 
-    if !store::is_blank(out_dir)? {
-        return Err(Error::OutDirNotEmpty {
-            path: out_dir.to_path_buf(),
-            hint: "merge writes a new directory; choose one that is missing or empty".into(),
-        });
-    }
     // Everything goes into a hidden staging folder beside `out_dir`, renamed into place at
     // the end, so an interrupted merge leaves no half-merged directory.
     let staging = staging_dir(out_dir)?;

@@ -246,6 +246,16 @@ fn prepare_dir(
             removed_temp_files,
         });
     }
+    if !options.resume && !out_dir.join(store::MANIFEST_FILE).is_file() {
+        return Err(Error::OutDirNotEmpty {
+            path: out_dir.to_path_buf(),
+            hint: format!(
+                "it holds no {} (not a sweep directory), so nothing in it is touched; choose a \
+                 new or empty directory",
+                store::MANIFEST_FILE
+            ),
+        });
+    }
     if !options.resume {
         return Err(Error::OutDirNotEmpty {
             path: out_dir.to_path_buf(),
