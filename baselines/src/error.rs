@@ -81,6 +81,26 @@ pub enum Error {
         /// What is wrong.
         reason: String,
     },
+    /// An estimate that does not span the reference it is scored against.
+    #[error(
+        "the estimate ({estimate_from_s} s to {estimate_to_s} s) does not span the reference \
+         ({reference_from_s} s to {reference_to_s} s): {gap_from_s} s to {gap_to_s} s is not \
+         covered (an estimate must reach to within one reference period of both ends)"
+    )]
+    Uncovered {
+        /// First epoch of the estimate \[s\].
+        estimate_from_s: f64,
+        /// Last epoch of the estimate \[s\].
+        estimate_to_s: f64,
+        /// First reference epoch \[s\].
+        reference_from_s: f64,
+        /// Last reference epoch \[s\].
+        reference_to_s: f64,
+        /// Start of the uncovered interval \[s\].
+        gap_from_s: f64,
+        /// End of the uncovered interval \[s\].
+        gap_to_s: f64,
+    },
     /// MoRPI gain calibration failed.
     #[error("MoRPI calibration, trajectory {index}: {reason}")]
     Calibration {

@@ -17,9 +17,15 @@
 //! the polyline is 80 % too long). With `None`, D is the polyline through `truth`, which is
 //! right for noise-free truth.
 //!
-//! **Epochs.** A dense solution (one pose per IMU epoch) is evaluated at the ground-truth epochs
-//! that fall inside its time span, the estimate being linearly interpolated to each GT time
-//! ([`evaluate_at_truth_epochs`]). A sparse solution (MoRPI has a position only at its segment
+//! **Epochs and coverage.** A dense solution (one pose per IMU epoch) is evaluated at *every*
+//! reference epoch, the estimate being linearly interpolated to each reference time
+//! ([`evaluate_at_truth_epochs`]); every method is so scored at the same epochs. An estimate
+//! must span the reference: its first epoch at most one reference period after the reference's
+//! first, its last at most one period before the reference's last (reference epochs in that
+//! end margin take the estimate's end value). Anything shorter is an [`Error::Uncovered`] naming
+//! the interval it leaves out: a truncated estimate would otherwise be scored on its first
+//! seconds only and top every table. [`evaluate_covered`] with [`Coverage::AllowPartial`]
+//! scores what is covered and reports the fraction in [`TrajectoryMetrics::coverage`]. A sparse solution (MoRPI has a position only at its segment
 //! ends) is evaluated at its own epochs against linearly interpolated truth
 //! ([`evaluate_at_estimate_epochs`]). Linear interpolation of a 100-120 Hz solution to 1-5 Hz GT
 //! epochs adds an error of order a dt^2 / 8, far below a millimetre.
@@ -66,6 +72,18 @@ pub struct TrajectoryMetrics {
     pub path_length: f64,
     /// (t_i \[s\], ATE_i \[m\]) at every evaluated epoch.
     pub series: Vec<(f64, f64)>,
+    /// Fraction of the reference epochs that were evaluated (1 unless
+    /// [`Coverage::AllowPartial`] scored a partial estimate).
+    pub coverage: f64,
+}
+
+/// What to do with an estimate that does not span the reference.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Coverage {
+    /// Refuse it ([`Error::Uncovered`]).
+    Full,
+    /// Score the reference epochs it covers and report the fraction.
+    AllowPartial,
 }
 
 /// Length of the polyline through the trajectory's positions in `plane` \[m\].
@@ -74,6 +92,65 @@ pub fn polyline_length(truth: &[PoseSample], plane: ErrorPlane) -> f64 {
         .windows(2)
         .map(|w| plane.norm(&(w[1].p_n - w[0].p_n)))
         .sum()
+}
+
+/// Length of a possibly noisy reference in `plane` \[m\], with the noise's inflation removed.
+///
+/// The rule: estimate the white position noise sigma per axis from the second differences of
+/// the reference (for white noise they have variance 6 sigma^2; the median absolute deviation
+/// makes the estimate robust to the motion's own curvature and to outliers), take the largest
+/// axis value, and measure the polyline through the reference decimated so that consecutive
+/// kept points are at least 20 sigma apart (the last point is always kept). A step of length s
+/// between noisy points is too long by about sigma^2 / s per axis pair, so 20 sigma steps keep
+/// the inflation near 0.25 %; the chords cut the path's curves by s^2 / (24 R^2) relative, below
+/// 1 % for any radius above 1.3 s. Noise-free truth (sigma = 0) keeps every point and gives the
+/// plain polyline.
+pub fn path_length_denoised(truth: &[PoseSample], plane: ErrorPlane) -> f64 {
+    let sigma = position_noise_sigma(truth, plane);
+    let min_step = 20.0 * sigma;
+    if truth.len() < 2 || min_step == 0.0 {
+        return polyline_length(truth, plane);
+    }
+    let mut length = 0.0;
+    let mut kept = truth[0].p_n;
+    for (i, p) in truth.iter().enumerate().skip(1) {
+        let step = plane.norm(&(p.p_n - kept));
+        if step >= min_step || i == truth.len() - 1 {
+            length += step;
+            kept = p.p_n;
+        }
+    }
+    length
+}
+
+/// A robust estimate of the white position noise of a reference \[m\] (the largest over the
+/// axes of `plane`): the median absolute deviation of the second differences, scaled to a
+/// standard deviation (/ 0.6745) and divided by sqrt(6).
+pub fn position_noise_sigma(truth: &[PoseSample], plane: ErrorPlane) -> f64 {
+    if truth.len() < 4 {
+        return 0.0;
+    }
+    let axes = match plane {
+        ErrorPlane::Horizontal => 2,
+        ErrorPlane::Spatial => 3,
+    };
+    let median = |v: &mut Vec<f64>| -> f64 {
+        let mid = v.len() / 2;
+        *v.select_nth_unstable_by(mid, f64::total_cmp).1
+    };
+    (0..axes)
+        .map(|a| {
+            let mut d2: Vec<f64> = truth
+                .windows(3)
+                .map(|w| {
+                    w[2].p_n.to_array()[a] - 2.0 * w[1].p_n.to_array()[a] + w[0].p_n.to_array()[a]
+                })
+                .collect();
+            let m = median(&mut d2);
+            let mut dev: Vec<f64> = d2.iter().map(|x| (x - m).abs()).collect();
+            median(&mut dev) / 0.6745 / 6f64.sqrt()
+        })
+        .fold(0.0, f64::max)
 }
 
 /// Relative time tolerance for an epoch to count as inside a series' span (round-off of time
@@ -160,32 +237,82 @@ pub fn metrics_from_errors(series: Vec<(f64, f64)>, path_length: f64) -> Result<
         tde_percent: prmse / path_length * 100.0,
         path_length,
         series,
+        coverage: 1.0,
     })
 }
 
-/// Evaluates a dense estimate at the ground-truth epochs inside its time span (the estimate is
-/// linearly interpolated to each GT time). D is `path_length`, or with `None` the polyline
-/// length of all of `truth` (see the module doc on noisy truth).
+/// Evaluates a dense estimate at every reference epoch (see the module doc on coverage); D is
+/// `path_length`, or with `None` the polyline length of all of `truth` (see the module doc on
+/// noisy truth).
 ///
 /// # Errors
-/// [`Error::TimeSeries`] for empty or unordered series or no overlap; [`Error::NonFinite`] for
-/// a non-finite error.
+/// [`Error::Uncovered`] for an estimate that does not span the reference; [`Error::TimeSeries`]
+/// for empty or unordered series; [`Error::NonFinite`] for a non-finite error.
 pub fn evaluate_at_truth_epochs(
     estimate: &[PoseSample],
     truth: &[PoseSample],
     plane: ErrorPlane,
     path_length: Option<f64>,
 ) -> Result<TrajectoryMetrics> {
+    evaluate_covered(estimate, truth, plane, path_length, Coverage::Full)
+}
+
+/// The reference period: the median interval between reference epochs \[s\].
+fn reference_period(truth: &[PoseSample]) -> f64 {
+    let mut dt: Vec<f64> = truth.windows(2).map(|w| w[1].t - w[0].t).collect();
+    if dt.is_empty() {
+        return 0.0;
+    }
+    let mid = dt.len() / 2;
+    *dt.select_nth_unstable_by(mid, f64::total_cmp).1
+}
+
+/// [`evaluate_at_truth_epochs`] with a choice of what to do with a partial estimate.
+///
+/// # Errors
+/// As [`evaluate_at_truth_epochs`]; with [`Coverage::AllowPartial`], an estimate that covers no
+/// reference epoch at all is an [`Error::TimeSeries`].
+pub fn evaluate_covered(
+    estimate: &[PoseSample],
+    truth: &[PoseSample],
+    plane: ErrorPlane,
+    path_length: Option<f64>,
+    coverage: Coverage,
+) -> Result<TrajectoryMetrics> {
     check_series("estimate", estimate)?;
     check_series("truth", truth)?;
+    let (e0, e1) = (estimate[0].t, estimate[estimate.len() - 1].t);
+    let (r0, r1) = (truth[0].t, truth[truth.len() - 1].t);
+    let margin = reference_period(truth) + tolerance(r1);
+    let spans = e0 <= r0 + margin && e1 >= r1 - margin;
+    if !spans && coverage == Coverage::Full {
+        let (from, to) = if e0 > r0 + margin { (r0, e0) } else { (e1, r1) };
+        return Err(Error::Uncovered {
+            estimate_from_s: e0,
+            estimate_to_s: e1,
+            reference_from_s: r0,
+            reference_to_s: r1,
+            gap_from_s: from,
+            gap_to_s: to,
+        });
+    }
     let mut series = Vec::with_capacity(truth.len());
     for gt in truth {
-        if let Some(p) = interpolate_position(estimate, gt.t) {
+        let p = if spans {
+            // reference epochs in the end margin take the estimate's end value
+            interpolate_position(estimate, gt.t.clamp(e0, e1))
+        } else {
+            interpolate_position(estimate, gt.t)
+        };
+        if let Some(p) = p {
             series.push((gt.t, finite(plane.norm(&(p - gt.p_n)), gt.t)?));
         }
     }
+    let scored = series.len() as f64 / truth.len() as f64;
     let d = path_length.unwrap_or_else(|| polyline_length(truth, plane));
-    metrics_from_errors(series, d)
+    let mut m = metrics_from_errors(series, d)?;
+    m.coverage = scored;
+    Ok(m)
 }
 
 /// Evaluates an estimate at its own epochs against linearly interpolated truth (for sparse
@@ -311,10 +438,61 @@ mod tests {
     }
 
     #[test]
+    fn a_truncated_estimate_is_refused_naming_the_uncovered_interval() {
+        // truth at 1 Hz over 0..=10 s; the estimate stops at 2.5 s
+        let truth: Vec<_> = (0..=10)
+            .map(|k| pose(k as f64, k as f64, 0.0, 0.0))
+            .collect();
+        let est: Vec<_> = (0..=25)
+            .map(|k| pose(k as f64 * 0.1, k as f64 * 0.1, 0.0, 0.0))
+            .collect();
+        let err = evaluate_at_truth_epochs(&est, &truth, ErrorPlane::Horizontal, None).unwrap_err();
+        assert!(matches!(err, Error::Uncovered { .. }), "{err}");
+        assert!(err.to_string().contains("2.5 s to 10 s"), "{err}");
+        let one_row = &est[..1];
+        assert!(evaluate_at_truth_epochs(one_row, &truth, ErrorPlane::Horizontal, None).is_err());
+        // partial scoring is explicit and says how much it covered
+        let m = evaluate_covered(
+            &est,
+            &truth,
+            ErrorPlane::Horizontal,
+            None,
+            Coverage::AllowPartial,
+        )
+        .unwrap();
+        assert_eq!(m.series.len(), 3);
+        assert!((m.coverage - 3.0 / 11.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn an_estimate_within_one_reference_period_of_the_ends_is_scored_everywhere() {
+        let truth: Vec<_> = (0..=4)
+            .map(|k| pose(k as f64, k as f64, 0.0, 0.0))
+            .collect();
+        // starts 0.5 s late, ends 0.5 s early: every epoch scored, the ends held
+        let est: Vec<_> = (5..=35)
+            .map(|k| pose(k as f64 * 0.1, k as f64 * 0.1, 0.0, 0.0))
+            .collect();
+        let m = evaluate_at_truth_epochs(&est, &truth, ErrorPlane::Horizontal, None).unwrap();
+        assert_eq!(m.series.len(), 5);
+        assert_eq!(m.coverage, 1.0);
+        assert!((m.series[0].1 - 0.5).abs() < 1e-12 && (m.fde - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
     fn non_overlapping_series_are_an_error() {
         let truth = vec![pose(10.0, 0.0, 0.0, 0.0), pose(11.0, 1.0, 0.0, 0.0)];
         let est = vec![pose(0.0, 0.0, 0.0, 0.0), pose(1.0, 1.0, 0.0, 0.0)];
         let err = evaluate_at_truth_epochs(&est, &truth, ErrorPlane::Horizontal, None).unwrap_err();
+        assert!(err.to_string().contains("does not span"), "{err}");
+        let err = evaluate_covered(
+            &est,
+            &truth,
+            ErrorPlane::Horizontal,
+            None,
+            Coverage::AllowPartial,
+        )
+        .unwrap_err();
         assert!(err.to_string().contains("overlap"), "{err}");
     }
 
@@ -324,6 +502,45 @@ mod tests {
         let err =
             evaluate_at_truth_epochs(&truth, &truth, ErrorPlane::Horizontal, None).unwrap_err();
         assert!(matches!(err, Error::TimeSeries { .. }), "{err}");
+    }
+
+    #[test]
+    fn noisy_gt_and_truth_give_path_lengths_within_two_percent() {
+        use rand::SeedableRng;
+        use rand_distr::{Distribution, Normal};
+        // the robot's case: a 5 Hz GT of a circle of radius 1.2 m at 0.13 m/s for 300 s with
+        // 2 cm noise per axis (the plain polyline is about 80 % too long)
+        let noise = Normal::new(0.0, 0.02).unwrap();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let (r, v) = (1.2, 0.13);
+        let truth: Vec<_> = (0..=1500)
+            .map(|k| {
+                let t = k as f64 * 0.2;
+                let a = v * t / r;
+                pose(t, r * a.sin(), r * (1.0 - a.cos()), 0.0)
+            })
+            .collect();
+        let noisy: Vec<_> = truth
+            .iter()
+            .map(|p| {
+                let mut q = *p;
+                q.p_n = p.p_n + Vec3::new(noise.sample(&mut rng), noise.sample(&mut rng), 0.0);
+                q
+            })
+            .collect();
+        let d_true = polyline_length(&truth, ErrorPlane::Horizontal);
+        assert!((d_true - 39.0).abs() < 0.01, "{d_true}");
+        let plain = polyline_length(&noisy, ErrorPlane::Horizontal);
+        assert!(
+            plain > 1.5 * d_true,
+            "the plain polyline is inflated: {plain}"
+        );
+        let sigma = position_noise_sigma(&noisy, ErrorPlane::Horizontal);
+        assert!((sigma / 0.02 - 1.0).abs() < 0.1, "noise estimate {sigma}");
+        let d = path_length_denoised(&noisy, ErrorPlane::Horizontal);
+        assert!((d / d_true - 1.0).abs() < 0.02, "{d} vs {d_true}");
+        // noise-free truth keeps every point
+        assert_eq!(path_length_denoised(&truth, ErrorPlane::Horizontal), d_true);
     }
 
     #[test]

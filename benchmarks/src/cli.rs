@@ -127,6 +127,10 @@ pub struct EvaluateArgs {
     /// Horizontal (north, east) errors only, as for the ground robot.
     #[arg(long)]
     pub planar: bool,
+    /// Score an estimate that does not span the reference on the epochs it covers (the JSON's
+    /// `coverage` says how many); without it such an estimate is an error.
+    #[arg(long)]
+    pub allow_partial: bool,
 }
 
 /// Export formats.

@@ -508,3 +508,66 @@ fn a_non_finite_estimate_is_refused_and_errors_are_printed_once() {
         "{err}"
     );
 }
+
+#[test]
+fn evaluate_refuses_a_truncated_estimate_and_measures_d_without_gt_noise() {
+    let root = tempfile::tempdir().unwrap();
+    let run_dir = root.path().join("rc");
+    let r = run_dir.display().to_string();
+    let (ok, err) = run(&["simulate", "--scenario", "rosbot-circle", "--out", &r]);
+    assert!(ok, "{err}");
+    let truth = format!("{r}/truth.csv");
+    let gt = format!("{r}/gt.csv");
+    let json = |args: &[&str]| -> serde_json::Value {
+        let out = Command::new(env!("CARGO_BIN_EXE_pidr-bench"))
+            .args(args)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let text = String::from_utf8(out.stdout).unwrap();
+        serde_json::from_str(text.lines().next().unwrap()).unwrap()
+    };
+    // D from the noisy 5 Hz GT against the noise-free truth's own length
+    let exact = json(&[
+        "evaluate",
+        "--planar",
+        "--estimate",
+        &truth,
+        "--truth",
+        &truth,
+    ]);
+    let noisy = json(&["evaluate", "--planar", "--estimate", &truth, "--truth", &gt]);
+    let (d_exact, d_noisy) = (
+        exact["path_length_m"].as_f64().unwrap(),
+        noisy["path_length_m"].as_f64().unwrap(),
+    );
+    assert!(
+        (d_noisy / d_exact - 1.0).abs() < 0.02,
+        "{d_noisy} vs {d_exact}"
+    );
+    // an estimate cut to its first 400 rows is refused, naming the uncovered interval
+    let text = fs::read_to_string(&truth).unwrap();
+    let cut: String = text.lines().take(401).map(|l| format!("{l}\n")).collect();
+    let short = write(root.path(), "short.csv", &cut);
+    let (ok, err) = run(&["evaluate", "--planar", "--estimate", &short, "--truth", &gt]);
+    assert!(
+        !ok && err.contains("not covered") && err.contains("300 s"),
+        "{err}"
+    );
+    let partial = json(&[
+        "evaluate",
+        "--planar",
+        "--estimate",
+        &short,
+        "--truth",
+        &gt,
+        "--allow-partial",
+    ]);
+    let c = partial["coverage"].as_f64().unwrap();
+    assert!(c > 0.0 && c < 0.05, "coverage {c}");
+    assert_eq!(noisy["coverage"].as_f64(), Some(1.0));
+}

@@ -2,7 +2,9 @@
 
 use crate::cli::EvaluateArgs;
 use anyhow::{Context, Result};
-use baselines::metrics::{evaluate_at_truth_epochs, ErrorPlane, TrajectoryMetrics};
+use baselines::metrics::{
+    evaluate_covered, path_length_denoised, Coverage, ErrorPlane, TrajectoryMetrics,
+};
 use serde::Serialize;
 
 /// The JSON printed by `evaluate`.
@@ -20,8 +22,12 @@ pub struct EvaluationReport {
     pub fde_m: f64,
     /// PRMSE / D * 100 [%].
     pub tde_pct: f64,
-    /// Ground-truth path length D \[m\].
+    /// Ground-truth path length D \[m\], with the reference's noise inflation removed
+    /// ([`baselines::metrics::path_length_denoised`]).
     pub path_length_m: f64,
+    /// Fraction of the reference epochs scored (1 unless `--allow-partial` scored a partial
+    /// estimate).
+    pub coverage: f64,
 }
 
 impl EvaluationReport {
@@ -38,6 +44,7 @@ impl EvaluationReport {
             fde_m: m.fde,
             tde_pct: m.tde_percent,
             path_length_m: m.path_length,
+            coverage: m.coverage,
         }
     }
 }
@@ -45,7 +52,8 @@ impl EvaluationReport {
 /// Runs `evaluate`: JSON on the first line of stdout, then a one-line table.
 ///
 /// # Errors
-/// A malformed file (named with its line) or no time overlap between the two files.
+/// A malformed file (named with its line), an estimate that does not span the reference
+/// (without `--allow-partial`; the message names the uncovered interval) or no time overlap.
 pub fn run(args: EvaluateArgs) -> Result<()> {
     let est = sim::io::read_poses(&args.estimate)
         .with_context(|| format!("reading estimate {}", args.estimate.display()))?;
@@ -56,7 +64,13 @@ pub fn run(args: EvaluateArgs) -> Result<()> {
     } else {
         ErrorPlane::Spatial
     };
-    let m = evaluate_at_truth_epochs(&est, &truth, plane, None).with_context(|| {
+    let coverage = if args.allow_partial {
+        Coverage::AllowPartial
+    } else {
+        Coverage::Full
+    };
+    let d = path_length_denoised(&truth, plane);
+    let m = evaluate_covered(&est, &truth, plane, Some(d), coverage).with_context(|| {
         format!(
             "evaluating {} against {}",
             args.estimate.display(),
@@ -65,8 +79,13 @@ pub fn run(args: EvaluateArgs) -> Result<()> {
     })?;
     let r = EvaluationReport::new(&m, plane);
     println!("{}", serde_json::to_string(&r)?);
+    let covered = if r.coverage < 1.0 {
+        format!(", coverage {:.1} %", 100.0 * r.coverage)
+    } else {
+        String::new()
+    };
     println!(
-        "PRMSE {:.3} m | MATE {:.3} m | FDE {:.3} m | TDE {:.2} % | D {:.2} m | {} epochs ({})",
+        "PRMSE {:.3} m | MATE {:.3} m | FDE {:.3} m | TDE {:.2} % | D {:.2} m | {} epochs ({}{covered})",
         r.prmse_m, r.mate_m, r.fde_m, r.tde_pct, r.path_length_m, r.epochs, r.plane
     );
     Ok(())
