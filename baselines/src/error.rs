@@ -40,6 +40,23 @@ pub enum Error {
         /// Number given.
         got: usize,
     },
+    /// MoRPI found no periodic peaks: the run has no stride to measure, so MoRPI cannot
+    /// navigate it (a plain circle or straight line, or peaks no larger than the noise).
+    #[error(
+        "no periodic peaks in {signal}: none stands out by the configured prominence {configured} \
+         and {noise_sigmas} times the signal's white-noise sigma {sigma:.3e}, so MoRPI has no \
+         segment to navigate"
+    )]
+    NoPeriodicMotion {
+        /// The signal (`f_y [m/s^2]`, `w_z [rad/s]`).
+        signal: String,
+        /// The configured prominence threshold.
+        configured: f64,
+        /// The noise multiple in force.
+        noise_sigmas: f64,
+        /// The estimated white-noise sigma of the signal.
+        sigma: f64,
+    },
     /// Bias calibration was required but the leading window is not stationary.
     #[error(
         "calibration window [{t_start} s, {t_end} s] is not stationary: {quantity} = {value} \
@@ -102,7 +119,7 @@ pub enum Error {
         gap_to_s: f64,
     },
     /// MoRPI gain calibration failed.
-    #[error("MoRPI calibration, trajectory {index}: {reason}")]
+    #[error("{reason} (MoRPI calibration, training trajectory {index})")]
     Calibration {
         /// Index of the training trajectory.
         index: usize,

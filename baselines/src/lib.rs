@@ -11,6 +11,7 @@
 //! | [`ins`] | `ins-2d`, `ins-3d`: strapdown integration from the first ground-truth sample, optional static bias calibration |
 //! | [`morpi`] | `morpi-a`, `morpi-g`: peak segmentation, quarter-root stride law, gain calibration, heading |
 //! | [`ekf`] | error-state EKF core, measurement models, `ekf-nhc`, NEES/NIS |
+//! | [`floors`] | `stay-at-start`, `train-mean`, `motion-prior`: the trivial predictors every method must beat |
 //! | [`drift`] | closed-form position-error growth of an unaided INS per error source |
 //! | [`metrics`] | ATE series, PRMSE, MATE, FDE, TDE, interpolation to evaluation epochs |
 //! | [`stationary`] | stationarity statistics and stop detection |
@@ -20,6 +21,7 @@ pub mod config;
 pub mod drift;
 pub mod ekf;
 pub mod error;
+pub mod floors;
 pub mod frame;
 pub mod ins;
 pub mod metrics;

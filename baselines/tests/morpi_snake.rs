@@ -159,14 +159,17 @@ fn morpi_finds_no_strides_on_a_plain_circle() {
     let sc = datasets::scenario("rosbot-circle").unwrap();
     let out = sim::simulate(&sc, 0).unwrap();
     for variant in [MorpiVariant::Accel, MorpiVariant::Gyro] {
-        let segs = baselines::morpi::segments(&MorpiParams::defaults(variant), &out.imus[0].rates)
-            .unwrap();
-        // about 4 laps in 300 s: a stride law would need one segment per stride (hundreds)
-        assert!(
-            segs.len() <= 3,
-            "{}: {} segments",
-            variant.name(),
-            segs.len()
-        );
+        // every IMU of the circle (three mounting points): no peak stands out, so MoRPI refuses
+        // the run instead of scoring a meaningless distance
+        for imu in &out.imus {
+            let r = baselines::morpi::segments(&MorpiParams::defaults(variant), &imu.rates);
+            assert!(
+                matches!(r, Err(baselines::Error::NoPeriodicMotion { .. })),
+                "{} on {}: {:?} segments",
+                variant.name(),
+                imu.name,
+                r.map(|s| s.len())
+            );
+        }
     }
 }

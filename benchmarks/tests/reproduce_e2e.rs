@@ -66,6 +66,23 @@ fn reproduce_on_a_reduced_profile_writes_every_table_figure_and_the_html() {
         rosbot.contains("paper 8.1"),
         "robot table lacks the paper's 2D INS average"
     );
+    // every table carries the floors, and MoRPI on the robot's circles is a failure, not a number
+    for t in ["rosbot", "auv", "protocols", "ablation"] {
+        let md = fs::read_to_string(out.join("tables").join(format!("{t}.md"))).unwrap();
+        for floor in [
+            "stay-at-start (floor)",
+            "train-mean (floor)",
+            "motion-prior (floor)",
+        ] {
+            assert!(md.contains(floor), "{t}.md lacks {floor}");
+        }
+    }
+    let crossval = fs::read_to_string(out.join("tables/crossval.md")).unwrap();
+    assert!(crossval.contains("Best floor") && crossval.contains("train-mean"));
+    assert!(
+        rosbot.contains("| MoRPI-A | failed: no periodic peaks"),
+        "MoRPI-A on the robot must be a failed cell:\n{rosbot}"
+    );
     let auv = fs::read_to_string(out.join("tables/auv.md")).unwrap();
     assert!(
         auv.contains("paper 528.3"),

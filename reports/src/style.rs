@@ -47,6 +47,10 @@ const PALETTE: &[(&[&str], Rgb)] = &[
     (&["pidr"], Rgb::new(214, 39, 40)),
     (&["pidr-ekf"], Rgb::new(204, 121, 167)),
     (&["ekf-nhc"], Rgb::new(128, 128, 0)),
+    // the floors: dark, muted tones, apart from the methods' hues
+    (&["stay-at-start"], Rgb::new(60, 60, 60)),
+    (&["train-mean"], Rgb::new(31, 78, 121)),
+    (&["motion-prior"], Rgb::new(102, 51, 0)),
     (
         &["closed-form-reference", "closed-form", "reference"],
         Rgb::new(96, 96, 96),

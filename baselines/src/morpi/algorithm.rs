@@ -60,16 +60,54 @@ pub fn sample_rate(imu: &[ImuSample]) -> Result<f64> {
     check::positive("IMU sample interval [s]", *median).map(|d| 1.0 / d)
 }
 
+/// A peak must stand out from the signal by this many white-noise sigmas. White noise alone
+/// makes local maxima whose prominence reaches the range of the noise between higher peaks:
+/// about 2 sqrt(2 ln n) sigma for n samples, 9.1 sigma for a 5-minute run at 120 Hz; 12 keeps
+/// a straight or static run free of segments at any noise level (tested), while a swing of the
+/// robot's snake (about 1 rad/s, 0.9 m/s^2) stands 100 and 10 sigmas above the Xsens DOT's noise.
+pub const NOISE_PROMINENCE_SIGMAS: f64 = 12.0;
+
+/// The white-noise sigma of a signal from its first differences (white noise of sigma gives
+/// differences of sigma sqrt(2); the median absolute deviation / 0.6745 ignores the smooth
+/// motion and the rare peaks).
+pub fn white_noise_sigma(signal: &[f64]) -> f64 {
+    if signal.len() < 3 {
+        return 0.0;
+    }
+    let median = |v: &mut Vec<f64>| -> f64 {
+        let mid = v.len() / 2;
+        *v.select_nth_unstable_by(mid, f64::total_cmp).1
+    };
+    let mut d: Vec<f64> = signal.windows(2).map(|w| w[1] - w[0]).collect();
+    let m = median(&mut d);
+    let mut dev: Vec<f64> = d.iter().map(|x| (x - m).abs()).collect();
+    median(&mut dev) / 0.6745 / std::f64::consts::SQRT_2
+}
+
 /// The segments of an IMU stream under `params` (peaks of the variant's signal, with the first
-/// and last samples as outer bounds).
+/// and last samples as outer bounds). A peak must have the configured prominence and
+/// [`NOISE_PROMINENCE_SIGMAS`] times the signal's white-noise sigma, so that noise cannot make
+/// strides.
 ///
 /// # Errors
-/// Invalid IMU input ([`nav::navigator::validate_imu`]) or fewer than two samples.
+/// Invalid IMU input ([`nav::navigator::validate_imu`]), fewer than two samples, or
+/// [`Error::NoPeriodicMotion`] when no peak stands out (MoRPI cannot navigate the run).
 pub fn segments(params: &MorpiParams, imu: &[ImuSample]) -> Result<Vec<SegmentBounds>> {
     nav::navigator::validate_imu(imu)?;
     let fs = sample_rate(imu)?;
     let signal: Vec<f64> = imu.iter().map(|s| params.variant.signal(s)).collect();
-    let peaks = find_peaks(&signal, &params.criteria(fs));
+    let sigma = white_noise_sigma(&signal);
+    let mut criteria = params.criteria(fs);
+    criteria.min_prominence = Some(params.min_prominence.max(NOISE_PROMINENCE_SIGMAS * sigma));
+    let peaks = find_peaks(&signal, &criteria);
+    if peaks.is_empty() {
+        return Err(Error::NoPeriodicMotion {
+            signal: params.variant.signal_name().into(),
+            configured: params.min_prominence,
+            noise_sigmas: NOISE_PROMINENCE_SIGMAS,
+            sigma,
+        });
+    }
     let mut bounds = Vec::with_capacity(peaks.len() + 2);
     bounds.push(0);
     bounds.extend(peaks.iter().map(|p| p.index));
@@ -96,7 +134,7 @@ pub fn segments(params: &MorpiParams, imu: &[ImuSample]) -> Result<Vec<SegmentBo
 /// The full result of one MoRPI run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MorpiSolution {
-    /// One pose per IMU epoch (position held between segment ends).
+    /// One pose per IMU epoch (moving along each segment at its mean velocity).
     pub dense: Trajectory,
     /// The initial pose followed by one pose at every segment end.
     pub segment_ends: Trajectory,
@@ -189,13 +227,13 @@ impl Morpi {
             let heading = former.next(&yaw, b.start, b.end);
             let length = self.gain * b.quarter_root;
             let step = Vec3::new(length * heading.cos(), length * heading.sin(), 0.0);
-            // between segment ends: hold the last position (MoRPI has no solution there)
-            for k in (b.start + 1)..b.end {
-                dense.push(pose(k, p, v));
-            }
+            // between segment ends: the segment's displacement at its mean velocity
             let duration = imu[b.end].t - imu[b.start].t;
-            p += step;
             v = step * (1.0 / duration);
+            for k in (b.start + 1)..b.end {
+                dense.push(pose(k, p + v * (imu[k].t - imu[b.start].t), v));
+            }
+            p += step;
             dense.push(pose(b.end, p, v));
             ends.push(pose(b.end, p, v));
             segs.push(MorpiSegment {

@@ -55,7 +55,14 @@ impl MorpiCalibration {
         }
         let mut per_trajectory = Vec::with_capacity(training.len());
         for (index, &(imu, d)) in training.iter().enumerate() {
-            let sum: f64 = segments(params, imu)?.iter().map(|s| s.quarter_root).sum();
+            let sum: f64 = segments(params, imu)
+                .map_err(|e| Error::Calibration {
+                    index,
+                    reason: e.to_string(),
+                })?
+                .iter()
+                .map(|s| s.quarter_root)
+                .sum();
             if !(d > 0.0 && d.is_finite()) {
                 return Err(Error::Calibration {
                     index,

@@ -47,6 +47,13 @@ impl MorpiVariant {
             MorpiVariant::Gyro => "morpi-g",
         }
     }
+    /// The segmented signal's name with its unit.
+    pub fn signal_name(&self) -> &'static str {
+        match self {
+            MorpiVariant::Accel => "f_y [m/s^2]",
+            MorpiVariant::Gyro => "w_z [rad/s]",
+        }
+    }
     /// The segmented signal of one sample.
     pub fn signal(&self, s: &nav::ImuSample) -> f64 {
         match self {

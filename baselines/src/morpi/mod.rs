@@ -133,7 +133,7 @@ mod tests {
     }
 
     #[test]
-    fn a_plain_circle_has_no_peaks_and_one_segment() {
+    fn a_plain_circle_has_no_peaks_and_is_refused() {
         let n = (60.0 * FS) as usize;
         let imu: Vec<_> = (0..n)
             .map(|k| ImuSample {
@@ -142,9 +142,60 @@ mod tests {
                 w_b: Vec3::new(0.0, 0.0, 0.1),
             })
             .collect();
-        let segs = segments(&MorpiParams::defaults(MorpiVariant::Gyro), &imu).unwrap();
-        assert_eq!(segs.len(), 1);
-        assert_eq!(segs[0].quarter_root, 0.0);
+        let err = segments(&MorpiParams::defaults(MorpiVariant::Gyro), &imu).unwrap_err();
+        assert!(
+            matches!(err, crate::Error::NoPeriodicMotion { .. }),
+            "{err}"
+        );
+        let start = PoseSample {
+            t: 0.0,
+            p_n: Vec3::zeros(),
+            v_n: Vec3::zeros(),
+            c_b_n: nav::Rotation::identity(),
+            geodetic: None,
+        };
+        let mut m = Morpi::new(MorpiParams::defaults(MorpiVariant::Gyro), 1.0).unwrap();
+        assert!(
+            m.navigate(&imu, &start).is_err(),
+            "a failure, never a number"
+        );
+    }
+
+    #[test]
+    fn noise_makes_no_segments_on_a_static_or_straight_run() {
+        use rand::SeedableRng;
+        use rand_distr::{Distribution, Normal};
+        // 5 minutes at 120 Hz; white noise from far below to far above the configured
+        // prominences, on a constant offset (a bias, or the lateral force of a gentle turn)
+        for (case, sigma) in [1e-4, 1e-2, 0.1, 1.0, 30.0].into_iter().enumerate() {
+            for offset in [0.0, 0.05] {
+                let noise = Normal::new(0.0, sigma).unwrap();
+                let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(case as u64);
+                let imu: Vec<_> = (0..36_000)
+                    .map(|k| ImuSample {
+                        t: k as f64 / FS,
+                        f_b: Vec3::new(
+                            noise.sample(&mut rng),
+                            offset + noise.sample(&mut rng),
+                            -9.81 + noise.sample(&mut rng),
+                        ),
+                        w_b: Vec3::new(
+                            noise.sample(&mut rng),
+                            noise.sample(&mut rng),
+                            offset + noise.sample(&mut rng),
+                        ),
+                    })
+                    .collect();
+                for variant in [MorpiVariant::Accel, MorpiVariant::Gyro] {
+                    let r = segments(&MorpiParams::defaults(variant), &imu);
+                    assert!(
+                        matches!(r, Err(crate::Error::NoPeriodicMotion { .. })),
+                        "{variant:?} at sigma {sigma}: noise made {} segments",
+                        r.map(|s| s.len()).unwrap_or(0)
+                    );
+                }
+            }
+        }
     }
 
     #[test]

@@ -5,13 +5,16 @@
 //! IMU grade), `noise_scale` (white-noise densities only), `gt_rate_hz`, `collocation_points`,
 //! `lambda_data`, `lambda_phys`, `train_size` (first k training trajectories of the primary
 //! split), `max_epochs`. Methods: `ins` (2D INS on the robot, 3D INS on the AUV), `morpi-a`,
-//! `morpi-g`, `ekf-nhc`, `morpi-pinn`, `pidr`. Each run simulates the base dataset with its own
+//! `morpi-g`, `ekf-nhc`, `morpi-pinn`, `pidr`, and the floors `stay-at-start`, `train-mean`,
+//! `motion-prior` (`baselines::floors`). Each run simulates the base dataset with its own
 //! seed, trains what it needs and scores every method on the primary split's test trajectories;
 //! rows are the test-set means of `prmse_m`, `mate_m`, `fde_m`, `tde_pct`.
 
 use crate::cli::{MergeArgs, SweepArgs};
 use crate::experiments::data::{simulate_records, TrajectoryRecord};
-use crate::experiments::methods::{calibrate_morpi, run_baseline, run_model, Evaluation};
+use crate::experiments::methods::{
+    calibrate_morpi, names, run_baseline, run_floor, run_model, Evaluation,
+};
 use crate::experiments::profile::Profile;
 use crate::experiments::study::hex;
 use crate::sweep::{
@@ -22,8 +25,18 @@ use baselines::Method;
 use pidr::ModelKind;
 use sha2::{Digest, Sha256};
 
-/// Methods a sweep may name.
-pub const METHODS: [&str; 6] = ["ins", "morpi-a", "morpi-g", "ekf-nhc", "morpi-pinn", "pidr"];
+/// Methods a sweep may name (the floors included: a curve means something only beside them).
+pub const METHODS: [&str; 9] = [
+    "ins",
+    "morpi-a",
+    "morpi-g",
+    "ekf-nhc",
+    "morpi-pinn",
+    "pidr",
+    "stay-at-start",
+    "train-mean",
+    "motion-prior",
+];
 
 /// The parameter schema of study sweeps.
 pub fn schema() -> SweepSchema {
@@ -213,6 +226,10 @@ pub fn run_point(base: &str, profile: &Profile, run: &RunPoint) -> Result<Vec<Re
                     .map(|r| run_model(&model, m, r))
                     .collect::<Result<_>>()?;
                 (evals, 0)
+            }
+            floor if names::is_floor(floor) => {
+                let refs: Vec<&TrajectoryRecord> = train.iter().collect();
+                split_failures(test.iter().map(|r| run_floor(floor, &refs, r)).collect())
             }
             other => bail!("unknown method {other}"),
         };

@@ -3,9 +3,7 @@
 
 use super::data::TrajectoryRecord;
 use anyhow::{Context, Result};
-use baselines::metrics::{
-    evaluate_at_estimate_epochs, evaluate_at_truth_epochs, TrajectoryMetrics,
-};
+use baselines::metrics::{evaluate_at_truth_epochs, TrajectoryMetrics};
 use baselines::morpi::MorpiCalibration;
 use baselines::{Baseline, BaselinesConfig, Method};
 use nav::{Navigator, PoseSample};
@@ -34,6 +32,18 @@ pub mod names {
     pub const PIDR_EKF: &str = "PiDR-EKF";
     /// Closed-form physical reference.
     pub const INS_REFERENCE: &str = "unaided-INS reference";
+    /// Floor: the first GT pose held.
+    pub const STAY_AT_START: &str = "stay-at-start";
+    /// Floor: the mean of the training runs' GT at the same time since start.
+    pub const TRAIN_MEAN: &str = "train-mean";
+    /// Floor: gyro attitude times the training runs' mean speed.
+    pub const MOTION_PRIOR: &str = "motion-prior";
+    /// Every floor (see `baselines::floors`).
+    pub const FLOORS: [&str; 3] = [STAY_AT_START, TRAIN_MEAN, MOTION_PRIOR];
+    /// Whether a method is a floor.
+    pub fn is_floor(method: &str) -> bool {
+        FLOORS.contains(&method)
+    }
 }
 
 /// The score of one method on one trajectory, with thinned series for figures.
@@ -140,7 +150,8 @@ pub fn calibrate_morpi(
     Ok(MorpiCalibration::fit_with_lengths(&params, &pairs)?)
 }
 
-/// Runs a baseline on a record and scores it (MoRPI at its own segment-end epochs).
+/// Runs a baseline on a record and scores it at every reference epoch (MoRPI too: it moves
+/// along each segment at the segment's mean velocity).
 ///
 /// # Errors
 /// Navigation or evaluation failures, naming the method and trajectory.
@@ -152,19 +163,56 @@ pub fn run_baseline(
     rec: &TrajectoryRecord,
 ) -> Result<Evaluation> {
     let mut nav: Baseline = config.baseline(method, morpi_gain)?;
+    run_navigator(&mut nav, display, rec)
+}
+
+/// Runs any navigator on a record (blow-up checked) and scores it.
+///
+/// # Errors
+/// Navigation or evaluation failures, naming the method and trajectory.
+pub fn run_navigator(
+    nav: &mut dyn Navigator,
+    display: &str,
+    rec: &TrajectoryRecord,
+) -> Result<Evaluation> {
     let est = nav
         .navigate_checked(&rec.imu, &rec.initial())
         .with_context(|| format!("{display} on {}", rec.name))?;
-    match &nav {
-        Baseline::Morpi(m) => {
-            let sparse = m.segment_end_poses();
-            let metrics =
-                evaluate_at_estimate_epochs(sparse, &rec.truth, rec.plane, Some(rec.path_length_m))
-                    .with_context(|| format!("evaluating {display} on {}", rec.name))?;
-            Ok(Evaluation::new(display, &rec.name, &metrics, &est))
-        }
-        _ => score(display, rec, &est),
+    score(display, rec, &est)
+}
+
+/// The floor `floor` (one of [`names::FLOORS`]) fitted on `train` (their GT only) and scored
+/// on `rec`.
+///
+/// # Errors
+/// An unknown floor name, a fit without training GT, or the scoring's failures.
+pub fn run_floor(
+    floor: &str,
+    train: &[&TrajectoryRecord],
+    rec: &TrajectoryRecord,
+) -> Result<Evaluation> {
+    use baselines::floors::{MotionPrior, StayAtStart, TrainMean};
+    let gts: Vec<&[PoseSample]> = train.iter().map(|r| r.gt.as_slice()).collect();
+    match floor {
+        names::STAY_AT_START => run_navigator(&mut StayAtStart, floor, rec),
+        names::TRAIN_MEAN => run_navigator(&mut TrainMean::fit(&gts)?, floor, rec),
+        names::MOTION_PRIOR => run_navigator(&mut MotionPrior::fit(&gts)?, floor, rec),
+        other => anyhow::bail!(
+            "unknown floor {other}; floors: {}",
+            names::FLOORS.join(", ")
+        ),
     }
+}
+
+/// Every floor fitted on `train` and scored on `rec`, in [`names::FLOORS`] order.
+pub fn run_floors(
+    train: &[&TrajectoryRecord],
+    rec: &TrajectoryRecord,
+) -> Vec<(&'static str, Result<Evaluation>)> {
+    names::FLOORS
+        .iter()
+        .map(|f| (*f, run_floor(f, train, rec)))
+        .collect()
 }
 
 /// Runs a trained network on a record and scores it.

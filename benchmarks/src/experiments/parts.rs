@@ -3,7 +3,9 @@
 //! failure of the study.
 
 use super::data::{simulate_records, TrajectoryRecord};
-use super::methods::{calibrate_morpi, names, run_baseline, run_model, track_of, Evaluation};
+use super::methods::{
+    calibrate_morpi, names, run_baseline, run_floors, run_model, track_of, Evaluation,
+};
 use super::reference::reference_curve;
 use super::results::{Group, PartResults};
 use super::study::Study;
@@ -27,10 +29,35 @@ fn new_part(part: &str, title: &str, dataset: &str) -> PartResults {
     }
 }
 
-fn push(group: &mut Group, notes: &mut Vec<String>, r: Result<Evaluation>) {
-    match r {
-        Ok(e) => group.evaluations.push(e),
-        Err(e) => notes.push(format!("{e:#}")),
+/// Keeps a score, or records the failure in the group (a failed cell) and in the notes.
+fn push(
+    group: &mut Group,
+    notes: &mut Vec<String>,
+    method: &str,
+    trajectory: &str,
+    r: Result<Evaluation>,
+) {
+    if let Err(e) = &r {
+        notes.push(format!(
+            "{method} on {trajectory} failed: {}",
+            crate::commands::error_text(e)
+        ));
+    }
+    group.record(method, trajectory, r);
+}
+
+/// Fits the floors on `train` and scores them on every test record.
+fn push_floors(
+    group: &mut Group,
+    notes: &mut Vec<String>,
+    train: &[TrajectoryRecord],
+    test: &[TrajectoryRecord],
+) {
+    let train_refs: Vec<&TrajectoryRecord> = train.iter().collect();
+    for rec in test {
+        for (name, r) in run_floors(&train_refs, rec) {
+            push(group, notes, name, &rec.name, r);
+        }
     }
 }
 
@@ -58,12 +85,8 @@ fn evaluate_split(
     with_ekf_nhc: bool,
 ) -> Result<Group> {
     let cfg = study.profile.baselines;
-    let mut g = Group {
-        name: group_name.into(),
-        train: train.iter().map(|r| r.name.clone()).collect(),
-        test: test.iter().map(|r| r.name.clone()).collect(),
-        evaluations: Vec::new(),
-    };
+    let mut g = Group::new(group_name, names_of(train), names_of(test));
+    push_floors(&mut g, &mut part.notes, train, test);
     let train_refs: Vec<&TrajectoryRecord> = train.iter().collect();
     let gains: Vec<(Method, &str, Result<f64>)> = [
         (Method::MorpiA, names::MORPI_A),
@@ -76,25 +99,24 @@ fn evaluate_split(
         push(
             &mut g,
             &mut part.notes,
+            ins.1,
+            &rec.name,
             run_baseline(&cfg, ins.0, ins.1, None, rec),
         );
         for (m, n, gain) in &gains {
-            match gain {
-                Ok(k) => push(
-                    &mut g,
-                    &mut part.notes,
-                    run_baseline(&cfg, *m, n, Some(*k), rec),
-                ),
-                Err(e) => part.notes.push(format!(
-                    "{n} on {}: calibration on {:?} failed: {e:#}",
-                    rec.name, g.train
-                )),
-            }
+            let r = match gain {
+                Ok(k) => run_baseline(&cfg, *m, n, Some(*k), rec),
+                Err(e) => Err(anyhow::anyhow!("{e:#}"))
+                    .with_context(|| format!("calibration on {}", g.train.join(", "))),
+            };
+            push(&mut g, &mut part.notes, n, &rec.name, r);
         }
         if with_ekf_nhc {
             push(
                 &mut g,
                 &mut part.notes,
+                names::EKF_NHC,
+                &rec.name,
                 run_baseline(&cfg, Method::EkfNhc, names::EKF_NHC, None, rec),
             );
         }
@@ -112,16 +134,33 @@ fn evaluate_split(
         push(
             &mut g,
             &mut part.notes,
+            names::MORPI_PINN,
+            &rec.name,
             run_model(&pinn, names::MORPI_PINN, rec),
         );
-        push(&mut g, &mut part.notes, run_model(&model, names::PIDR, rec));
         push(
             &mut g,
             &mut part.notes,
+            names::PIDR,
+            &rec.name,
+            run_model(&model, names::PIDR, rec),
+        );
+        push(
+            &mut g,
+            &mut part.notes,
+            names::PIDR_EKF,
+            &rec.name,
             crate::learned::run_pidr_ekf(&model, &study.profile.pidr_ekf, &noise, rec),
         );
     }
     Ok(g)
+}
+
+/// The name of the ablation's group of floors.
+pub const FLOORS_GROUP: &str = "floors";
+
+fn names_of(recs: &[TrajectoryRecord]) -> Vec<String> {
+    recs.iter().map(|r| r.name.clone()).collect()
 }
 
 fn split_records(
@@ -207,18 +246,22 @@ pub fn crossval(study: &mut Study) -> Result<PartResults> {
         let pc = study.profile.pidr.clone();
         let (model, rec) = study.train(&label, ModelKind::Pidr, &pc, &train)?;
         part.trainings.push(rec);
-        let mut g = Group {
-            name,
-            train: train.iter().map(|r| r.name.clone()).collect(),
-            test: test.iter().map(|r| r.name.clone()).collect(),
-            evaluations: Vec::new(),
-        };
+        let mut g = Group::new(name, names_of(&train), names_of(&test));
+        push_floors(&mut g, &mut part.notes, &train, &test);
         let noise = crate::learned::pidr_ekf_noise(&model, &train);
         for r in &test {
-            push(&mut g, &mut part.notes, run_model(&model, names::PIDR, r));
             push(
                 &mut g,
                 &mut part.notes,
+                names::PIDR,
+                &r.name,
+                run_model(&model, names::PIDR, r),
+            );
+            push(
+                &mut g,
+                &mut part.notes,
+                names::PIDR_EKF,
+                &r.name,
                 crate::learned::run_pidr_ekf(&model, &study.profile.pidr_ekf, &noise, r),
             );
         }
@@ -265,21 +308,21 @@ pub fn ablation(study: &mut Study) -> Result<PartResults> {
         };
         let (model, rec) = study.train(&label, ModelKind::Pidr, &cfg, &train)?;
         part.trainings.push(rec);
-        let mut g = Group {
-            name: variant_label(v).into(),
-            train: train.iter().map(|r| r.name.clone()).collect(),
-            test: test.iter().map(|r| r.name.clone()).collect(),
-            evaluations: Vec::new(),
-        };
+        let mut g = Group::new(variant_label(v), names_of(&train), names_of(&test));
         for r in &test {
             push(
                 &mut g,
                 &mut part.notes,
+                variant_label(v),
+                &r.name,
                 run_model(&model, variant_label(v), r),
             );
         }
         part.groups.push(g);
     }
+    let mut floors = Group::new(FLOORS_GROUP, names_of(&train), names_of(&test));
+    push_floors(&mut floors, &mut part.notes, &train, &test);
+    part.groups.push(floors);
     part.wall_s = start.elapsed().as_secs_f64();
     Ok(part)
 }

@@ -45,6 +45,57 @@ fn mean(v: &[f64]) -> Option<f64> {
     (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
 }
 
+/// The mean PRMSE of `method` over every test trajectory of `group`; `None` unless it was
+/// scored on all of them.
+fn mean_prmse(group: &Group, method: &str) -> Option<f64> {
+    let v: Vec<f64> = group
+        .test
+        .iter()
+        .filter_map(|tr| group.get(method, tr).map(|e| e.prmse_m))
+        .collect();
+    (v.len() == group.test.len()).then(|| mean(&v)).flatten()
+}
+
+/// The floor with the lowest mean PRMSE in `group`, with that PRMSE.
+fn best_floor(group: &Group) -> Option<(&'static str, f64)> {
+    names::FLOORS
+        .iter()
+        .filter_map(|f| mean_prmse(group, f).map(|v| (*f, v)))
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+}
+
+/// Whether a (non-floor) method fails to beat the best floor of `group` in mean PRMSE.
+fn below_floor(group: &Group, method: &str) -> bool {
+    if names::is_floor(method) {
+        return false;
+    }
+    match (mean_prmse(group, method), best_floor(group)) {
+        (Some(v), Some((_, f))) => v >= f,
+        _ => false,
+    }
+}
+
+/// Marker for a row that does not beat the best floor.
+const BELOW_FLOOR: &str = " [no better than a floor]";
+
+/// The cell of a method that could not run: the failure and its short reason.
+fn failed_cell(group: &Group, method: &str, trajectory: &str) -> Option<Cell> {
+    group
+        .failure(method, trajectory)
+        .map(|f| Cell::text(format!("failed: {}", f.short())))
+}
+
+/// The row label of a method: floors say so, rows that do not beat the best floor are marked.
+fn method_label(group: &Group, method: &str) -> String {
+    if names::is_floor(method) {
+        format!("{method} (floor)")
+    } else if below_floor(group, method) {
+        format!("{method}{BELOW_FLOOR}")
+    } else {
+        method.to_string()
+    }
+}
+
 /// The paper-layout table of one part (robot or AUV): metric x method rows, trajectories,
 /// average and "improvement using PiDR-EKF" columns, ours beside the paper's.
 pub fn main_table(title: &str, group: &Group, paper: &MainTable) -> Table {
@@ -64,7 +115,7 @@ pub fn main_table(title: &str, group: &Group, paper: &MainTable) -> Table {
         );
         for m in group.methods() {
             let prow = paper_row(&m);
-            let mut row = vec![Cell::text(label), Cell::text(&m)];
+            let mut row = vec![Cell::text(label), Cell::text(method_label(group, &m))];
             let mut ours_vals = Vec::new();
             for tr in &group.test {
                 let ours = group.get(&m, tr).map(|e| metric_of(e, key));
@@ -72,7 +123,7 @@ pub fn main_table(title: &str, group: &Group, paper: &MainTable) -> Table {
                     ours_vals.push(v);
                 }
                 let p = prow.and_then(|r| paper.value(key, r, tr));
-                row.push(Cell::compare(ours, p, dec));
+                row.push(failed_cell(group, &m, tr).unwrap_or_else(|| Cell::compare(ours, p, dec)));
             }
             let avg = if ours_vals.len() == group.test.len() {
                 mean(&ours_vals)
@@ -96,7 +147,15 @@ pub fn main_table(title: &str, group: &Group, paper: &MainTable) -> Table {
             t.push_row(row);
         }
     }
-    t.with_note("Each cell: ours (paper value, relative difference). Ours: noise-free truth at the GT epochs; paper: its GT.")
+    let floor_note = match best_floor(group) {
+        Some((f, v)) => format!(
+            "Floors (trivial predictors, `baselines::floors`): stay-at-start holds the first GT pose; train-mean predicts the mean of the training runs' GT at the same time since start; motion-prior integrates the gyro attitude at the training runs' mean speed. The best floor here is {f} (mean PRMSE {v:.2} m); a row marked{BELOW_FLOOR} does not beat it."
+        ),
+        None => "Floors: none could be scored on every test trajectory.".to_string(),
+    };
+    t.with_note("Each cell: ours (paper value, relative difference). Ours: noise-free truth at every GT epoch; paper: its GT.")
+        .with_note(floor_note)
+        .with_note("A cell 'failed: ...' is a run in which the method could not work (MoRPI without periodic peaks, say); its full reason is in the notes below. Averages are shown only for methods scored on every trajectory.")
         .with_note("TDE is PRMSE / D x 100 by the paper's own definition; the paper's TDE column does not always follow it (e.g. PiDR R5: PRMSE 0.3 m, TDE 18 %), so large TDE differences partly reflect the paper's inconsistency.")
         .with_note("MoRPI-A is compared with the paper's 'MoRPI' row (the accelerometer variant of the original MoRPI); MoRPI-G, EKF-NHC have no paper row. MoRPI-PINN is our re-derivation (its internals are not public).")
 }
@@ -303,6 +362,7 @@ fn crossval_table(part: &PartResults, paper: &PaperTables) -> Table {
             "PiDR".into(),
             "PiDR-EKF".into(),
             "Improvement [%]".into(),
+            "Best floor".into(),
         ],
     );
     for (i, g) in part.groups.iter().enumerate() {
@@ -314,17 +374,50 @@ fn crossval_table(part: &PartResults, paper: &PaperTables) -> Table {
                 (Some(a), Some(b)) if a > 0.0 => Some((a - b) / a * 100.0),
                 _ => None,
             };
+            let floor = names::FLOORS
+                .iter()
+                .filter_map(|f| g.get(f, tr).map(|e| (*f, e.prmse_m)))
+                .min_by(|x, y| x.1.total_cmp(&y.1));
+            let mark = |v: Option<f64>| match (v, floor) {
+                (Some(v), Some((_, f))) => v >= f,
+                _ => false,
+            };
+            let cell = |v: Option<f64>, paper: Option<f64>, method: &str| {
+                if let Some(c) = failed_cell(g, method, tr) {
+                    return c;
+                }
+                let c = Cell::compare(v, paper, 2);
+                if mark(v) {
+                    Cell::text(format!("{}{BELOW_FLOOR}", c.display()))
+                } else {
+                    c
+                }
+            };
             t.push_row(vec![
                 Cell::text(&g.name),
                 Cell::text(g.train.join(",")),
                 Cell::text(tr),
-                Cell::compare(a, p.and_then(|p| p.pidr_prmse_m.get(j).copied()), 2),
-                Cell::compare(b, p.and_then(|p| p.pidr_ekf_prmse_m.get(j).copied()), 2),
+                cell(
+                    a,
+                    p.and_then(|p| p.pidr_prmse_m.get(j).copied()),
+                    names::PIDR,
+                ),
+                cell(
+                    b,
+                    p.and_then(|p| p.pidr_ekf_prmse_m.get(j).copied()),
+                    names::PIDR_EKF,
+                ),
                 Cell::compare(imp, p.and_then(|p| p.improvement_pct.get(j).copied()), 0),
+                Cell::text(
+                    floor
+                        .map(|(f, v)| format!("{v:.2} ({f})"))
+                        .unwrap_or_else(|| "-".into()),
+                ),
             ]);
         }
     }
     t.with_note("Paper: Table 'Cross-validation results'. The paper's sets are transcribed in benchmarks/data/paper_tables.toml.")
+        .with_note(format!("Best floor: the lowest PRMSE [m] of stay-at-start, train-mean and motion-prior on the same mission; a cell marked{BELOW_FLOOR} does not beat it."))
 }
 
 fn ablation_table(part: &PartResults, paper: &PaperTables) -> Table {
@@ -332,17 +425,47 @@ fn ablation_table(part: &PartResults, paper: &PaperTables) -> Table {
         "Ablation on AUV Set-1: MATE [m] averaged over the test missions",
         vec!["Variant".into(), "MATE [m]".into()],
     );
-    for g in &part.groups {
-        let v: Vec<f64> = g.evaluations.iter().map(|e| e.mate_m).collect();
-        let avg = if v.len() == g.test.len() {
-            mean(&v)
-        } else {
-            None
+    let mean_mate = |g: &Group, method: &str| -> Option<f64> {
+        let v: Vec<f64> = g
+            .test
+            .iter()
+            .filter_map(|tr| g.get(method, tr).map(|e| e.mate_m))
+            .collect();
+        (v.len() == g.test.len()).then(|| mean(&v)).flatten()
+    };
+    let floors = part
+        .groups
+        .iter()
+        .find(|g| g.name == super::parts::FLOORS_GROUP);
+    let best = floors.and_then(|g| {
+        names::FLOORS
+            .iter()
+            .filter_map(|f| mean_mate(g, f))
+            .min_by(f64::total_cmp)
+    });
+    for g in part
+        .groups
+        .iter()
+        .filter(|g| g.name != super::parts::FLOORS_GROUP)
+    {
+        let avg = mean_mate(g, &g.name);
+        let label = match (avg, best) {
+            (Some(a), Some(b)) if a >= b => format!("{}{BELOW_FLOOR}", g.name),
+            _ => g.name.clone(),
         };
+        let failed = g.test.iter().find_map(|tr| failed_cell(g, &g.name, tr));
         t.push_row(vec![
-            Cell::text(&g.name),
-            Cell::compare(avg, paper.ablation_mate(&g.name), 1),
+            Cell::text(label),
+            failed.unwrap_or_else(|| Cell::compare(avg, paper.ablation_mate(&g.name), 1)),
         ]);
+    }
+    if let Some(g) = floors {
+        for f in names::FLOORS {
+            t.push_row(vec![
+                Cell::text(format!("{f} (floor)")),
+                Cell::maybe_number(mean_mate(g, f), 1),
+            ]);
+        }
     }
     t.with_note("Paper: Table 'Ablation and sensitivity analysis'. Same training budget for every variant (the profile's).")
 }
@@ -364,21 +487,19 @@ fn protocols_table(part: &PartResults) -> Table {
     );
     let mut t = Table::new("Mean PRMSE [m] under each protocol", columns);
     for m in &methods {
-        let mut row = vec![Cell::text(m)];
+        let label = if names::is_floor(m) {
+            format!("{m} (floor)")
+        } else {
+            m.clone()
+        };
+        let mut row = vec![Cell::text(label)];
         for g in &part.groups {
-            let v: Vec<f64> = g
-                .test
-                .iter()
-                .filter_map(|tr| g.get(m, tr).map(|e| e.prmse_m))
-                .collect();
-            row.push(Cell::maybe_number(
-                if v.len() == g.test.len() {
-                    mean(&v)
-                } else {
-                    None
-                },
-                2,
-            ));
+            let failed = g.test.iter().find_map(|tr| failed_cell(g, m, tr));
+            row.push(match (mean_prmse(g, m), failed) {
+                (_, Some(cell)) => cell,
+                (Some(v), None) if below_floor(g, m) => Cell::text(format!("{v:.2}{BELOW_FLOOR}")),
+                (v, None) => Cell::maybe_number(v, 2),
+            });
         }
         t.push_row(row);
     }
@@ -396,7 +517,8 @@ fn protocols_table(part: &PartResults) -> Table {
         row.push(Cell::maybe_number(mean(&v), 2));
     }
     t.push_row(row);
-    t.with_note("Paper protocol on the robot: test trajectories are the training motions recorded by other IMUs. Unseen path: other radius, speed, direction, start heading and timing.")
+    t.with_note(format!("A cell marked{BELOW_FLOOR} does not beat the best floor of its column (stay-at-start, train-mean, motion-prior; see the main tables' notes); 'failed: ...' is a run in which the method could not work, with the reason in the notes."))
+        .with_note("Paper protocol on the robot: test trajectories are the training motions recorded by other IMUs. Unseen path: other radius, speed, direction, start heading and timing.")
         .with_note("A network mapping (t, f, w) to absolute position can carry position only through t: under the unseen-path protocol it has no information about where the vehicle is. EKF-NHC uses motion constraints (information the paper's methods do not use) and is the classical aided baseline.")
 }
 

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
 /// Format version of `study.json`.
-pub const RESULTS_VERSION: u32 = 1;
+pub const RESULTS_VERSION: u32 = 2;
 
 /// A train/test group of one part (a split, a cross-validation set, a protocol, a variant).
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
@@ -19,21 +19,92 @@ pub struct Group {
     pub test: Vec<String>,
     /// Scores.
     pub evaluations: Vec<Evaluation>,
+    /// Runs in which a method could not work (shown as failures, never as numbers).
+    #[serde(default)]
+    pub failures: Vec<Failure>,
+}
+
+/// A method that could not run on a trajectory, with the reason.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct Failure {
+    /// Method display name.
+    pub method: String,
+    /// Trajectory name.
+    pub trajectory: String,
+    /// The whole error, cause chain included.
+    pub reason: String,
+    /// The innermost cause (what went wrong, without the where).
+    pub cause: String,
+}
+
+impl Failure {
+    /// The cause shortened for a table cell (at most about 48 characters, cut at a word).
+    pub fn short(&self) -> String {
+        let head = self.cause.split(": ").next().unwrap_or(&self.cause);
+        if head.chars().count() <= 48 {
+            return head.to_string();
+        }
+        let mut out = String::new();
+        for w in head.split_whitespace() {
+            if out.chars().count() + w.chars().count() > 46 {
+                break;
+            }
+            if !out.is_empty() {
+                out.push(' ');
+            }
+            out.push_str(w);
+        }
+        out.push_str(" ...");
+        out
+    }
 }
 
 impl Group {
+    /// An empty group.
+    pub fn new(name: impl Into<String>, train: Vec<String>, test: Vec<String>) -> Self {
+        Self {
+            name: name.into(),
+            train,
+            test,
+            evaluations: Vec::new(),
+            failures: Vec::new(),
+        }
+    }
+    /// Keeps a score, or the failure that took its place.
+    pub fn record(&mut self, method: &str, trajectory: &str, r: anyhow::Result<Evaluation>) {
+        match r {
+            Ok(e) => self.evaluations.push(e),
+            Err(e) => self.failures.push(Failure {
+                method: method.into(),
+                trajectory: trajectory.into(),
+                reason: crate::commands::error_text(&e),
+                cause: e.root_cause().to_string(),
+            }),
+        }
+    }
+    /// The failure of `method` on `trajectory`, if it failed.
+    pub fn failure(&self, method: &str, trajectory: &str) -> Option<&Failure> {
+        self.failures
+            .iter()
+            .find(|f| f.method == method && f.trajectory == trajectory)
+    }
     /// The evaluation of `method` on `trajectory`.
     pub fn get(&self, method: &str, trajectory: &str) -> Option<&Evaluation> {
         self.evaluations
             .iter()
             .find(|e| e.method == method && e.trajectory == trajectory)
     }
-    /// Methods in first-seen order.
+    /// Methods in first-seen order (scored ones, then failed ones).
     pub fn methods(&self) -> Vec<String> {
         let mut v: Vec<String> = Vec::new();
-        for e in &self.evaluations {
-            if !v.contains(&e.method) {
-                v.push(e.method.clone());
+        let seen = self
+            .evaluations
+            .iter()
+            .map(|e| &e.method)
+            .chain(self.failures.iter().map(|f| &f.method));
+        for m in seen {
+            if !v.contains(m) {
+                v.push(m.clone());
             }
         }
         v
