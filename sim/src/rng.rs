@@ -43,6 +43,15 @@ pub enum Term {
     Trajectory,
     /// Free use by experiments (index in the sensor slot).
     Experiment,
+    /// Accelerometer bias instability: the part of each interval's integral that the process's
+    /// values at the sample times leave free (increments only).
+    AccelBiasInstabilityIntegral,
+    /// Gyro bias instability: as [`Term::AccelBiasInstabilityIntegral`].
+    GyroBiasInstabilityIntegral,
+    /// Accelerometer random walk: as [`Term::AccelBiasInstabilityIntegral`].
+    AccelRandomWalkIntegral,
+    /// Gyro random walk: as [`Term::AccelBiasInstabilityIntegral`].
+    GyroRandomWalkIntegral,
 }
 
 impl Term {

@@ -522,6 +522,70 @@ fn protocols_table(part: &PartResults) -> Table {
         .with_note("A network mapping (t, f, w) to absolute position can carry position only through t: under the unseen-path protocol it has no information about where the vehicle is. EKF-NHC uses motion constraints (information the paper's methods do not use) and is the classical aided baseline.")
 }
 
+/// The verdict: per platform and protocol, the best floor and every method that beats it, by
+/// how much (mean PRMSE over the test trajectories).
+fn verdict_table(results: &StudyResults) -> Table {
+    let mut t = Table::new(
+        "Verdict: mean PRMSE [m] against the best floor, per platform and protocol",
+        vec![
+            "Platform and protocol".into(),
+            "Best floor".into(),
+            "Methods that beat it (PRMSE, change against the floor)".into(),
+            "Best method".into(),
+        ],
+    );
+    for part in &results.parts {
+        let groups: Vec<&Group> = match part.part.as_str() {
+            "rosbot" | "auv" => part.groups.iter().take(1).collect(),
+            "protocols" => part
+                .groups
+                .iter()
+                .filter(|g| g.name.contains("unseen path") || g.name.contains("re-recorded"))
+                .collect(),
+            _ => Vec::new(),
+        };
+        for g in groups {
+            let Some((floor, fv)) = best_floor(g) else {
+                continue;
+            };
+            let mut scored: Vec<(String, f64)> = g
+                .methods()
+                .into_iter()
+                .filter(|m| !names::is_floor(m))
+                .filter_map(|m| mean_prmse(g, &m).map(|v| (m, v)))
+                .collect();
+            scored.sort_by(|a, b| a.1.total_cmp(&b.1));
+            let beating: Vec<String> = scored
+                .iter()
+                .filter(|(_, v)| *v < fv)
+                .map(|(m, v)| format!("{m} {v:.2} ({:+.0} %)", (v - fv) / fv * 100.0))
+                .collect();
+            let label = if part.part == "protocols" {
+                g.name.clone()
+            } else {
+                format!("{}: {}", part.title, g.name)
+            };
+            t.push_row(vec![
+                Cell::text(label),
+                Cell::text(format!("{floor} {fv:.2}")),
+                Cell::text(if beating.is_empty() {
+                    "none".to_string()
+                } else {
+                    beating.join("; ")
+                }),
+                Cell::text(
+                    scored
+                        .first()
+                        .map(|(m, v)| format!("{m} {v:.2}"))
+                        .unwrap_or_else(|| "-".into()),
+                ),
+            ]);
+        }
+    }
+    t.with_note("Floors: stay-at-start (the first GT pose held), train-mean (the mean of the training runs' GT at the same time since start: all a map from time alone can know), motion-prior (gyro attitude times the training runs' mean speed). A method that does not beat the best floor has shown nothing the floor does not already know.")
+        .with_note("Why the learned rows differ from the paper: PiDR and MoRPI-PINN map (t, f, w) to an absolute position. Where the test motion is the training motion (the robot's paper protocol, the AUV missions re-recorded) that map can recall positions; on paths it has not seen it has nothing but t, and it lands near the stay-at-start and train-mean floors. On our simulated AUV missions the motion-prior floor is low because every mission of a split flies at nearly one speed through still water: the AUV table measures how well a method recovers that speed (see the README). Where a method fails (MoRPI without periodic peaks) it is not listed.")
+}
+
 fn slug(s: &str) -> String {
     s.chars()
         .map(|c| {
@@ -565,6 +629,9 @@ pub fn write_report(results: &StudyResults, out: &Path) -> Result<()> {
     ));
     let tables_dir = out.join("tables");
     let mut tables: Vec<(String, Table)> = Vec::new();
+    let verdict = verdict_table(results);
+    tables.push(("verdict".into(), verdict.clone()));
+    report.push_section(Section::new("Verdict: which methods beat the floors").table(verdict));
     for part in &results.parts {
         let mut s = Section::new(&part.title);
         match part.part.as_str() {

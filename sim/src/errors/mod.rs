@@ -26,7 +26,9 @@
 //!
 //! Increments (`corrupt_increments`) apply the same model to the integrals over each interval:
 //! white noise N sqrt(dt), the exact integral of the Gauss-Markov and random-walk processes
-//! (drawn jointly with their end values), b dt for the turn-on bias, C and G applied to the
+//! (drawn jointly with their end values: the end values are the rate samples' values, drawn
+//! from the term's stream in the same order, and the rest of each integral from the term's
+//! `*Integral` stream, so the rates and the increments of one IMU are one sensor), b dt for the turn-on bias, C and G applied to the
 //! ideal increments, saturation at +-range dt, and quantization to the increment LSB with the
 //! residual carried to the next interval (so the summed output stays within half an LSB of the
 //! summed input). Saturation of increments is therefore on the interval mean rate.

@@ -149,24 +149,32 @@ fn integral_shape(x: f64, a: f64) -> f64 {
 }
 
 /// A first-order Gauss-Markov triad (three independent axes), stationary from the start.
+///
+/// One realisation serves rates and increments: `rng` drives the process's values at the
+/// sample times (z1 of the joint step, the same numbers in the same order for a rate sample and
+/// for the end of an increment), `integral_rng` the part of each interval's integral that those
+/// values leave free (z2). Integrating the rate samples and summing the increments therefore
+/// see the same bias path.
 #[derive(Clone, Debug)]
 pub(crate) struct GaussMarkovTriad {
     sigma: f64,
     t: f64,
     state: Vec3<Body>,
     rng: ChaCha8Rng,
+    integral_rng: ChaCha8Rng,
     started: bool,
     rate_step: (f64, f64, f64), // (h, phi, driving sigma) cache
     joint: Option<JointStep>,
 }
 
 impl GaussMarkovTriad {
-    pub(crate) fn new(sigma: f64, t: f64, rng: ChaCha8Rng) -> Self {
+    pub(crate) fn new(sigma: f64, t: f64, rng: ChaCha8Rng, integral_rng: ChaCha8Rng) -> Self {
         Self {
             sigma,
             t,
             state: Vec3::zeros(),
             rng,
+            integral_rng,
             started: false,
             rate_step: (f64::NAN, 0.0, 0.0),
             joint: None,
@@ -209,27 +217,35 @@ impl GaussMarkovTriad {
                 s
             }
         };
-        joint_advance(&mut self.state, &mut self.rng, &step)
+        joint_advance(
+            &mut self.state,
+            &mut self.rng,
+            &mut self.integral_rng,
+            &step,
+        )
     }
 }
 
-/// A random-walk triad starting at zero.
+/// A random-walk triad starting at zero (one realisation for rates and increments, as
+/// [`GaussMarkovTriad`]).
 #[derive(Clone, Debug)]
 pub(crate) struct RandomWalkTriad {
     k: f64,
     state: Vec3<Body>,
     rng: ChaCha8Rng,
+    integral_rng: ChaCha8Rng,
     started: bool,
     rate_step: (f64, f64), // (h, k sqrt(h)) cache
     joint: Option<JointStep>,
 }
 
 impl RandomWalkTriad {
-    pub(crate) fn new(k: f64, rng: ChaCha8Rng) -> Self {
+    pub(crate) fn new(k: f64, rng: ChaCha8Rng, integral_rng: ChaCha8Rng) -> Self {
         Self {
             k,
             state: Vec3::zeros(),
             rng,
+            integral_rng,
             started: false,
             rate_step: (f64::NAN, 0.0),
             joint: None,
@@ -261,13 +277,24 @@ impl RandomWalkTriad {
                 s
             }
         };
-        joint_advance(&mut self.state, &mut self.rng, &step)
+        joint_advance(
+            &mut self.state,
+            &mut self.rng,
+            &mut self.integral_rng,
+            &step,
+        )
     }
 }
 
-fn joint_advance(state: &mut Vec3<Body>, rng: &mut ChaCha8Rng, s: &JointStep) -> Vec3<Body> {
+/// One joint step: z1 (the end value's draw) from the path stream, z2 from the integral stream.
+fn joint_advance(
+    state: &mut Vec3<Body>,
+    rng: &mut ChaCha8Rng,
+    integral_rng: &mut ChaCha8Rng,
+    s: &JointStep,
+) -> Vec3<Body> {
     let z1 = normal3(rng);
-    let z2 = normal3(rng);
+    let z2 = normal3(integral_rng);
     let integral = *state * s.c + z1 * s.l21 + z2 * s.l22;
     *state = *state * s.phi + z1 * s.l11;
     integral
@@ -363,7 +390,12 @@ mod tests {
     fn gm_increment_variance_matches_closed_form() {
         // Var of the integral of a stationary GM over h: 2 sigma^2 T^2 (x - 1 + e^-x).
         let (sigma, t, h) = (1.0f64, 2.0f64, 1.0f64);
-        let mut gm = GaussMarkovTriad::new(sigma, t, ChaCha8Rng::seed_from_u64(3));
+        let mut gm = GaussMarkovTriad::new(
+            sigma,
+            t,
+            ChaCha8Rng::seed_from_u64(3),
+            ChaCha8Rng::seed_from_u64(4),
+        );
         let n = 100_000;
         let mut s2 = 0.0;
         for _ in 0..n {

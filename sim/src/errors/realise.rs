@@ -44,18 +44,24 @@ struct TriadStreams {
 struct TriadTerms {
     white: Term,
     gm: Term,
+    gm_integral: Term,
     rw: Term,
+    rw_integral: Term,
 }
 
 const ACCEL_TERMS: TriadTerms = TriadTerms {
     white: Term::AccelWhiteNoise,
     gm: Term::AccelBiasInstability,
+    gm_integral: Term::AccelBiasInstabilityIntegral,
     rw: Term::AccelRandomWalk,
+    rw_integral: Term::AccelRandomWalkIntegral,
 };
 const GYRO_TERMS: TriadTerms = TriadTerms {
     white: Term::GyroWhiteNoise,
     gm: Term::GyroBiasInstability,
+    gm_integral: Term::GyroBiasInstabilityIntegral,
     rw: Term::GyroRandomWalk,
+    rw_integral: Term::GyroRandomWalkIntegral,
 };
 
 /// One epoch of stochastic errors: (white, bias instability, random walk).
@@ -71,10 +77,16 @@ impl TriadStreams {
                     t.gauss_markov_sigma(),
                     t.correlation_time,
                     key.with_term(terms.gm).rng(),
+                    key.with_term(terms.gm_integral).rng(),
                 )
             }),
-            rw: (t.random_walk > 0.0)
-                .then(|| RandomWalkTriad::new(t.random_walk, key.with_term(terms.rw).rng())),
+            rw: (t.random_walk > 0.0).then(|| {
+                RandomWalkTriad::new(
+                    t.random_walk,
+                    key.with_term(terms.rw).rng(),
+                    key.with_term(terms.rw_integral).rng(),
+                )
+            }),
         }
     }
 
