@@ -14,6 +14,7 @@
 //! | [`floors`] | `stay-at-start`, `train-mean`, `motion-prior`: the trivial predictors every method must beat |
 //! | [`drift`] | closed-form position-error growth of an unaided INS per error source |
 //! | [`metrics`] | ATE series, PRMSE, MATE, FDE, TDE, interpolation to evaluation epochs |
+//! | [`robust`] | median and MAD-based standard deviation (noise estimates of the metrics and MoRPI) |
 //! | [`stationary`] | stationarity statistics and stop detection |
 //! | [`config`] | the method registry and the whole configuration file |
 
@@ -26,6 +27,7 @@ pub mod frame;
 pub mod ins;
 pub mod metrics;
 pub mod morpi;
+pub mod robust;
 pub mod stationary;
 
 mod check;

@@ -134,21 +134,15 @@ pub fn position_noise_sigma(truth: &[PoseSample], plane: ErrorPlane) -> f64 {
         ErrorPlane::Horizontal => 2,
         ErrorPlane::Spatial => 3,
     };
-    let median = |v: &mut Vec<f64>| -> f64 {
-        let mid = v.len() / 2;
-        *v.select_nth_unstable_by(mid, f64::total_cmp).1
-    };
     (0..axes)
         .map(|a| {
-            let mut d2: Vec<f64> = truth
+            let d2: Vec<f64> = truth
                 .windows(3)
                 .map(|w| {
                     w[2].p_n.to_array()[a] - 2.0 * w[1].p_n.to_array()[a] + w[0].p_n.to_array()[a]
                 })
                 .collect();
-            let m = median(&mut d2);
-            let mut dev: Vec<f64> = d2.iter().map(|x| (x - m).abs()).collect();
-            median(&mut dev) / 0.6745 / 6f64.sqrt()
+            crate::robust::mad_sigma(d2) / 6f64.sqrt()
         })
         .fold(0.0, f64::max)
 }
@@ -260,11 +254,7 @@ pub fn evaluate_at_truth_epochs(
 /// The reference period: the median interval between reference epochs \[s\].
 fn reference_period(truth: &[PoseSample]) -> f64 {
     let mut dt: Vec<f64> = truth.windows(2).map(|w| w[1].t - w[0].t).collect();
-    if dt.is_empty() {
-        return 0.0;
-    }
-    let mid = dt.len() / 2;
-    *dt.select_nth_unstable_by(mid, f64::total_cmp).1
+    crate::robust::median(&mut dt)
 }
 
 /// [`evaluate_at_truth_epochs`] with a choice of what to do with a partial estimate.

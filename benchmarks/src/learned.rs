@@ -52,7 +52,16 @@ pub fn navigate_with_model(
                 .with_context(|| format!("loading {}", model.display()))?;
             let est = f.navigate_checked(imu, initial)?;
             if let Some(Ok(Some(nis))) = f.last_run().map(|r| r.nis_summary()) {
-                eprintln!("PiDR-EKF NIS: {nis:?}");
+                let s = baselines::ekf::ConsistencySummary {
+                    dof: nis.dof,
+                    count: nis.count,
+                    mean: nis.mean,
+                    interval: nis.mean_interval,
+                };
+                eprintln!(
+                    "PiDR-EKF NIS: mean {:.3} over {} updates of {} dof (95 % interval of a consistent filter {:.3} to {:.3}): {}",
+                    nis.mean, nis.count, nis.dof, nis.mean_interval.0, nis.mean_interval.1, s.verdict()
+                );
             }
             Ok(est)
         }
@@ -115,16 +124,42 @@ pub fn run_pidr_ekf(
     noise: &Result<pidr::pidr_ekf::MeasurementNoise>,
     rec: &TrajectoryRecord,
 ) -> Result<Evaluation> {
-    use nav::Navigator;
     let cfg = pidr_ekf_config(config, rec)?;
     let noise = match noise {
         Ok(n) => n.clone(),
         Err(e) => anyhow::bail!("PiDR-EKF measurement noise for {}: {e:#}", rec.name),
     };
+    use crate::experiments::methods::{
+        names, reference_index, score, FilterConsistency, Statistic,
+    };
     let source = |imu: &[ImuSample]| model.predict(imu);
     let mut filter = pidr::PidrEkf::new(source, cfg, noise)?;
+    let index = reference_index(&rec.imu, &rec.truth_at_gt);
+    let mut nees = Vec::new();
     let est = filter
-        .navigate_checked(&rec.imu, &rec.initial())
+        .run_observed(&rec.imu, &rec.initial(), |k, ekf| {
+            if let Some(j) = index[k] {
+                let v = ekf
+                    .nees_position(&rec.truth_at_gt[j])
+                    .map_err(pidr::pidr_ekf::from_baselines)?;
+                nees.push(v);
+            }
+            Ok(())
+        })
+        .map_err(anyhow::Error::from)
+        .and_then(|est| {
+            nav::plausibility::check_solution(&rec.imu, &rec.initial(), &est)?;
+            Ok(est)
+        })
         .with_context(|| format!("PiDR-EKF on {}", rec.name))?;
-    crate::experiments::methods::score(crate::experiments::methods::names::PIDR_EKF, rec, &est)
+    let mut e = score(names::PIDR_EKF, rec, &est)?;
+    let nis = filter
+        .last_run()
+        .map(|r| (r.updates.iter().map(|u| u.nis).collect::<Vec<_>>(), r.dof))
+        .unwrap_or_default();
+    e.consistency = Some(FilterConsistency {
+        nees_position: Statistic::of(&nees, 3)?,
+        nis: Statistic::of(&nis.0, nis.1.max(1))?,
+    });
+    Ok(e)
 }

@@ -80,10 +80,89 @@ pub fn mean_nees_interval(dim: usize, runs: usize, probability: f64) -> Result<(
     Ok((lo / runs as f64, hi / runs as f64))
 }
 
+/// The mean of a sequence of NEES or NIS values with its chi-square interval and a verdict.
+///
+/// The interval treats the `count` values as independent (count times the mean is then
+/// chi-square with count * dof degrees of freedom). Along one run the errors are correlated in
+/// time, so the true interval is wider than this one: read the factor `mean / dof` first, and
+/// the interval as a guide.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ConsistencySummary {
+    /// Degrees of freedom of one value.
+    pub dof: usize,
+    /// Number of values.
+    pub count: usize,
+    /// Their mean (dof for a consistent filter).
+    pub mean: f64,
+    /// Two-sided interval of the mean under consistency.
+    pub interval: (f64, f64),
+}
+
+impl ConsistencySummary {
+    /// The summary of `values` of `dof` degrees of freedom at `probability`; `None` without
+    /// values.
+    ///
+    /// # Errors
+    /// As [`chi_square_quantile`]; [`Error::NonFinite`] for a non-finite value.
+    pub fn of(values: &[f64], dof: usize, probability: f64) -> Result<Option<Self>> {
+        if values.is_empty() {
+            return Ok(None);
+        }
+        if let Some(v) = values.iter().find(|v| !v.is_finite()) {
+            return Err(Error::NonFinite {
+                what: format!("consistency statistic {v}"),
+                t: f64::NAN,
+            });
+        }
+        let (lo, hi) = mean_nees_interval(dof, values.len(), probability)?;
+        Ok(Some(Self {
+            dof,
+            count: values.len(),
+            mean: values.iter().sum::<f64>() / values.len() as f64,
+            interval: (lo, hi),
+        }))
+    }
+
+    /// `mean / dof`: 1 for a consistent filter, above 1 when its covariance is too small.
+    pub fn factor(&self) -> f64 {
+        self.mean / self.dof as f64
+    }
+
+    /// The verdict in plain words: consistent, over-confident by a factor k (the covariance
+    /// is k times too small) or under-confident by a factor k (k times too large).
+    pub fn verdict(&self) -> String {
+        let (lo, hi) = self.interval;
+        if self.mean > hi {
+            format!("over-confident by a factor {:.2}", self.factor())
+        } else if self.mean < lo {
+            format!("under-confident by a factor {:.2}", 1.0 / self.factor())
+        } else {
+            "consistent".to_string()
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use nalgebra::{Matrix2, Vector2};
+
+    #[test]
+    fn summary_verdicts_name_the_factor() {
+        let consistent = ConsistencySummary::of(&[3.0; 100], 3, 0.95)
+            .unwrap()
+            .unwrap();
+        assert_eq!(consistent.verdict(), "consistent");
+        let over = ConsistencySummary::of(&[12.0; 100], 3, 0.95)
+            .unwrap()
+            .unwrap();
+        assert_eq!(over.verdict(), "over-confident by a factor 4.00");
+        let under = ConsistencySummary::of(&[0.3; 100], 3, 0.95)
+            .unwrap()
+            .unwrap();
+        assert_eq!(under.verdict(), "under-confident by a factor 10.00");
+        assert!(ConsistencySummary::of(&[], 3, 0.95).unwrap().is_none());
+    }
 
     #[test]
     fn chi_square_quantiles_match_tables() {

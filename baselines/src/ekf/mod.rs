@@ -61,7 +61,9 @@ pub mod state;
 pub mod stops;
 
 pub use attitude::h_eta;
-pub use consistency::{chi_square_interval, chi_square_quantile, mean_nees_interval, nees, nis};
+pub use consistency::{
+    chi_square_interval, chi_square_quantile, mean_nees_interval, nees, nis, ConsistencySummary,
+};
 pub use filter::{ErrorStateEkf, UpdateOutcome};
 pub use hyperparams::{
     EkfNhcParams, EkfNhcSpec, FilterParams, FilterSpec, InitialSigma, InitialSpec, NhcParams,

@@ -35,6 +35,7 @@ pub struct EkfRunStats {
 pub struct EkfNhc {
     params: EkfNhcParams,
     stats: EkfRunStats,
+    nhc_nis: Vec<f64>,
 }
 
 impl EkfNhc {
@@ -46,6 +47,7 @@ impl EkfNhc {
         Self {
             params,
             stats: EkfRunStats::default(),
+            nhc_nis: Vec::new(),
         }
     }
 
@@ -57,6 +59,11 @@ impl EkfNhc {
     /// What the filter did on the last run.
     pub fn stats(&self) -> &EkfRunStats {
         &self.stats
+    }
+
+    /// The NIS of every NHC update of the last run (2 degrees of freedom each).
+    pub fn nhc_nis(&self) -> &[f64] {
+        &self.nhc_nis
     }
 
     /// Runs the filter, calling `observe(k, &filter)` after epoch `k` (0 = the initial state),
@@ -73,6 +80,7 @@ impl EkfNhc {
     ) -> Result<Trajectory> {
         nav::navigator::validate_imu(imu)?;
         self.stats = EkfRunStats::default();
+        self.nhc_nis.clear();
         let mut ekf = ErrorStateEkf::new(self.params.filter, initial, imu[0].t);
         let mut out = Vec::with_capacity(imu.len());
         out.push(ekf.pose());
@@ -113,7 +121,8 @@ impl EkfNhc {
                 }
             }
             if !zupt_applied && k % nhc_every == 0 {
-                ekf.update(&nhc, None)?;
+                let outcome = ekf.update(&nhc, None)?;
+                self.nhc_nis.push(outcome.nis);
                 self.stats.nhc_updates += 1;
             }
             out.push(ekf.pose());

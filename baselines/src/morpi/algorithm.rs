@@ -74,14 +74,8 @@ pub fn white_noise_sigma(signal: &[f64]) -> f64 {
     if signal.len() < 3 {
         return 0.0;
     }
-    let median = |v: &mut Vec<f64>| -> f64 {
-        let mid = v.len() / 2;
-        *v.select_nth_unstable_by(mid, f64::total_cmp).1
-    };
-    let mut d: Vec<f64> = signal.windows(2).map(|w| w[1] - w[0]).collect();
-    let m = median(&mut d);
-    let mut dev: Vec<f64> = d.iter().map(|x| (x - m).abs()).collect();
-    median(&mut dev) / 0.6745 / std::f64::consts::SQRT_2
+    let d: Vec<f64> = signal.windows(2).map(|w| w[1] - w[0]).collect();
+    crate::robust::mad_sigma(d) / std::f64::consts::SQRT_2
 }
 
 /// The segments of an IMU stream under `params` (peaks of the variant's signal, with the first

@@ -69,6 +69,72 @@ pub struct Evaluation {
     pub ate: Vec<[f64; 2]>,
     /// (t \[s\], north, east, down \[m\]) of the estimate, thinned.
     pub track: Vec<[f64; 4]>,
+    /// For filters: NEES against the truth and NIS of their updates.
+    #[serde(default)]
+    pub consistency: Option<FilterConsistency>,
+}
+
+/// Probability of the consistency intervals.
+pub const CONSISTENCY_PROBABILITY: f64 = 0.95;
+
+/// A NEES or NIS mean with its chi-square interval and verdict (see
+/// `baselines::ekf::ConsistencySummary`).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct Statistic {
+    /// Degrees of freedom of one value.
+    pub dof: usize,
+    /// Number of values.
+    pub count: usize,
+    /// Mean.
+    pub mean: f64,
+    /// Lower end of the 95 % interval of the mean under consistency.
+    pub lo: f64,
+    /// Upper end.
+    pub hi: f64,
+    /// Consistent, over-confident by a factor k, or under-confident by a factor k.
+    pub verdict: String,
+}
+
+impl Statistic {
+    /// From values of `dof` degrees of freedom; `None` without values.
+    ///
+    /// # Errors
+    /// Non-finite values.
+    pub fn of(values: &[f64], dof: usize) -> Result<Option<Self>> {
+        Ok(
+            baselines::ekf::ConsistencySummary::of(values, dof, CONSISTENCY_PROBABILITY)?.map(
+                |s| Self {
+                    dof,
+                    count: s.count,
+                    mean: s.mean,
+                    lo: s.interval.0,
+                    hi: s.interval.1,
+                    verdict: s.verdict(),
+                },
+            ),
+        )
+    }
+}
+
+/// The consistency of one filter run.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct FilterConsistency {
+    /// Position NEES (3 dof) against the noise-free truth at every reference epoch.
+    pub nees_position: Option<Statistic>,
+    /// NIS of the filter's updates (NHC: 2 dof; PiDR-EKF: its measurement dimension).
+    pub nis: Option<Statistic>,
+}
+
+/// For each IMU epoch, the index of the reference epoch at the same time, if any.
+pub fn reference_index(imu: &[nav::ImuSample], reference: &[PoseSample]) -> Vec<Option<usize>> {
+    let mut out = vec![None; imu.len()];
+    for (j, r) in reference.iter().enumerate() {
+        let k = imu.partition_point(|s| s.t < r.t - 1e-9 * r.t.abs().max(1.0));
+        if k < imu.len() && (imu[k].t - r.t).abs() <= 1e-9 * r.t.abs().max(1.0) {
+            out[k] = Some(j);
+        }
+    }
+    out
 }
 
 impl Evaluation {
@@ -90,6 +156,7 @@ impl Evaluation {
             epochs: m.series.len(),
             ate: thin(&m.series).into_iter().map(|(t, e)| [t, e]).collect(),
             track: track_of(estimate),
+            consistency: None,
         }
     }
 }
@@ -164,6 +231,37 @@ pub fn run_baseline(
 ) -> Result<Evaluation> {
     let mut nav: Baseline = config.baseline(method, morpi_gain)?;
     run_navigator(&mut nav, display, rec)
+}
+
+/// Runs EKF-NHC on a record, scores it, and measures its consistency: position NEES against
+/// the noise-free truth at every reference epoch, NIS of its NHC updates.
+///
+/// # Errors
+/// Navigation or evaluation failures, naming the trajectory.
+pub fn run_ekf_nhc(config: &BaselinesConfig, rec: &TrajectoryRecord) -> Result<Evaluation> {
+    let Baseline::EkfNhc(mut filter) = config.baseline(Method::EkfNhc, None)? else {
+        anyhow::bail!("the EKF-NHC configuration did not build an EKF-NHC");
+    };
+    let index = reference_index(&rec.imu, &rec.truth_at_gt);
+    let mut nees = Vec::new();
+    let est = filter
+        .run_observed(&rec.imu, &rec.initial(), |k, ekf| {
+            if let Some(j) = index[k] {
+                nees.push(ekf.nees_position(&rec.truth_at_gt[j])?);
+            }
+            Ok(())
+        })
+        .and_then(|est| {
+            nav::plausibility::check_solution(&rec.imu, &rec.initial(), &est)?;
+            Ok(est)
+        })
+        .with_context(|| format!("{} on {}", names::EKF_NHC, rec.name))?;
+    let mut e = score(names::EKF_NHC, rec, &est)?;
+    e.consistency = Some(FilterConsistency {
+        nees_position: Statistic::of(&nees, 3)?,
+        nis: Statistic::of(filter.nhc_nis(), 2)?,
+    });
+    Ok(e)
 }
 
 /// Runs any navigator on a record (blow-up checked) and scores it.

@@ -4,7 +4,7 @@
 
 use super::data::{simulate_records, TrajectoryRecord};
 use super::methods::{
-    calibrate_morpi, names, run_baseline, run_floors, run_model, track_of, Evaluation,
+    calibrate_morpi, names, run_baseline, run_ekf_nhc, run_floors, run_model, track_of, Evaluation,
 };
 use super::reference::reference_curve;
 use super::results::{Group, PartResults};
@@ -117,7 +117,7 @@ fn evaluate_split(
                 &mut part.notes,
                 names::EKF_NHC,
                 &rec.name,
-                run_baseline(&cfg, Method::EkfNhc, names::EKF_NHC, None, rec),
+                run_ekf_nhc(&cfg, rec),
             );
         }
     }

@@ -522,6 +522,55 @@ fn protocols_table(part: &PartResults) -> Table {
         .with_note("A network mapping (t, f, w) to absolute position can carry position only through t: under the unseen-path protocol it has no information about where the vehicle is. EKF-NHC uses motion constraints (information the paper's methods do not use) and is the classical aided baseline.")
 }
 
+/// NEES and NIS of the filters of a group, with their 95 % intervals and verdicts.
+fn consistency_table(title: &str, g: &Group) -> Option<Table> {
+    let rows: Vec<&Evaluation> = g
+        .evaluations
+        .iter()
+        .filter(|e| e.consistency.is_some())
+        .collect();
+    if rows.is_empty() {
+        return None;
+    }
+    let mut t = Table::new(
+        format!("{title}: filter consistency (NEES against the truth, NIS of the updates)"),
+        vec![
+            "Filter".into(),
+            "Trajectory".into(),
+            "Position NEES (3 dof)".into(),
+            "NEES verdict".into(),
+            "NIS".into(),
+            "NIS verdict".into(),
+        ],
+    );
+    let show = |s: &Option<super::methods::Statistic>| match s {
+        Some(s) => (
+            format!(
+                "{:.2} ({} dof, 95 % interval {:.2} to {:.2}, n = {})",
+                s.mean, s.dof, s.lo, s.hi, s.count
+            ),
+            s.verdict.clone(),
+        ),
+        None => ("-".into(), "-".into()),
+    };
+    for e in rows {
+        let c = e.consistency.as_ref()?;
+        let (nees, nees_v) = show(&c.nees_position);
+        let (nis, nis_v) = show(&c.nis);
+        t.push_row(vec![
+            Cell::text(&e.method),
+            Cell::text(&e.trajectory),
+            Cell::text(nees),
+            Cell::text(nees_v),
+            Cell::text(nis),
+            Cell::text(nis_v),
+        ]);
+    }
+    Some(t
+        .with_note("A consistent filter has a mean NEES equal to the error's dimension and a mean NIS equal to the measurement's. Over-confident by a factor k: the filter's covariance is k times too small (its errors are larger than it believes); under-confident: k times too large.")
+        .with_note("The intervals treat the values of one run as independent; along a run they are correlated in time, so the true intervals are wider. Read the factor first. EKF-NHC's NIS is that of its non-holonomic updates (2 dof); PiDR-EKF's that of the network's pose fixes."))
+}
+
 /// The verdict: per platform and protocol, the best floor and every method that beats it, by
 /// how much (mean PRMSE over the test trajectories).
 fn verdict_table(results: &StudyResults) -> Table {
@@ -649,6 +698,10 @@ pub fn write_report(results: &StudyResults, out: &Path) -> Result<()> {
                     );
                     tables.push((part.part.clone(), t.clone()));
                     s = s.table(t);
+                    if let Some(c) = consistency_table(&part.title, g) {
+                        tables.push((format!("{}-consistency", part.part), c.clone()));
+                        s = s.table(c);
+                    }
                     s = bars(part, g, pt, &part.part, s);
                     s = part_figures(s, part, g, &part.part);
                 }

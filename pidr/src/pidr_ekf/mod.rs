@@ -126,7 +126,7 @@ pub(crate) fn check_measurements(
 /// Maps a baselines error into this crate's error: an invalid parameter keeps its field, value
 /// and range; a navigation error stays one; anything else is wrapped as a method error of
 /// the PiDR-EKF.
-pub(crate) fn from_baselines(e: baselines::Error) -> Error {
+pub fn from_baselines(e: baselines::Error) -> Error {
     match e {
         baselines::Error::InvalidParameter {
             field,
