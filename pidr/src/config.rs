@@ -58,6 +58,46 @@ pub enum Variant {
     PhysicsOnly,
     /// "Vel. & orient. loss-only": the data loss drops the position term (w_p = 0).
     VelocityOrientationOnly,
+    /// Control (not in the paper): the network sees time only ([`InputSet::TimeOnly`]); the
+    /// best it can do is the mean of the training runs at each time.
+    TimeOnly,
+    /// Control (not in the paper): the network sees the IMU sample only
+    /// ([`InputSet::NoTime`]), so it cannot recall positions by time.
+    NoTime,
+}
+
+/// Which input columns the network sees; the others are held at their training mean (zero
+/// after normalisation), and a masked time column also zeroes the time tangent of the physics
+/// loss, so the network is exactly a function of the inputs it sees.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum InputSet {
+    /// Time and every IMU column (the paper's network).
+    #[default]
+    All,
+    /// Time only.
+    TimeOnly,
+    /// The IMU columns only.
+    NoTime,
+}
+
+impl InputSet {
+    /// Name as in the config file.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::All => "all",
+            Self::TimeOnly => "time_only",
+            Self::NoTime => "no_time",
+        }
+    }
+    /// The input columns of a `input_dim`-column row (column 0 is time) this set hides.
+    pub fn masked_columns(&self, input_dim: usize) -> Vec<usize> {
+        match self {
+            Self::All => Vec::new(),
+            Self::TimeOnly => (1..input_dim).collect(),
+            Self::NoTime => vec![0],
+        }
+    }
 }
 
 impl Variant {
@@ -71,11 +111,22 @@ impl Variant {
             Self::DataOnly => "data_only",
             Self::PhysicsOnly => "physics_only",
             Self::VelocityOrientationOnly => "velocity_orientation_only",
+            Self::TimeOnly => "time_only",
+            Self::NoTime => "no_time",
         }
     }
 
-    /// All variants, in the paper's table order.
-    pub const ALL: [Variant; 7] = [
+    /// The inputs this variant's network sees.
+    pub fn inputs(&self) -> InputSet {
+        match self {
+            Self::TimeOnly => InputSet::TimeOnly,
+            Self::NoTime => InputSet::NoTime,
+            _ => InputSet::All,
+        }
+    }
+
+    /// All variants, in the paper's table order, then the two controls.
+    pub const ALL: [Variant; 9] = [
         Self::Pidr,
         Self::FixedWeights,
         Self::PositionLossOnly,
@@ -83,6 +134,8 @@ impl Variant {
         Self::DataOnly,
         Self::PhysicsOnly,
         Self::VelocityOrientationOnly,
+        Self::TimeOnly,
+        Self::NoTime,
     ];
 
     /// The loss settings of this variant: (lambda_data, lambda_phys, w_p, w_v, w_eta, N_p).
@@ -95,6 +148,7 @@ impl Variant {
             Self::DataOnly => (3.0, 0.0, 1.0, 1.0, 1.0, 0),
             Self::PhysicsOnly => (0.0, 2.0, 1.0, 1.0, 1.0, 1400),
             Self::VelocityOrientationOnly => (3.0, 2.0, 0.0, 1.0, 1.0, 1400),
+            Self::TimeOnly | Self::NoTime => (3.0, 2.0, 1.0, 1.0, 1.0, 1400),
         }
     }
 }
@@ -122,6 +176,9 @@ pub struct NetworkSpec {
     pub hidden_width: Option<usize>,
     /// Dropout rate after each hidden layer (paper: 0.1).
     pub dropout: Option<f64>,
+    /// Inputs the network sees: `all` (default; the variant's for `time_only`/`no_time`),
+    /// `time_only`, `no_time`.
+    pub inputs: Option<InputSet>,
 }
 
 /// `[loss]` section as written in the file.
@@ -219,6 +276,8 @@ pub struct NetworkConfig {
     pub hidden_width: usize,
     /// Dropout rate in [0, 1).
     pub dropout: f64,
+    /// Inputs the network sees.
+    pub inputs: InputSet,
 }
 
 /// Validated loss settings.
@@ -330,6 +389,7 @@ impl PidrSpec {
                 hidden_layers: n.hidden_layers.unwrap_or(4),
                 hidden_width: n.hidden_width.unwrap_or(128),
                 dropout: n.dropout.unwrap_or(0.1),
+                inputs: n.inputs.unwrap_or(variant.inputs()),
             },
             loss: LossConfig {
                 lambda_data: l.lambda_data.unwrap_or(ld),
@@ -534,6 +594,7 @@ impl PidrConfig {
                 hidden_layers: Some(n.hidden_layers),
                 hidden_width: Some(n.hidden_width),
                 dropout: Some(n.dropout),
+                inputs: Some(n.inputs),
             },
             loss: LossSpec {
                 lambda_data: Some(l.lambda_data),

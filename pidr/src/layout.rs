@@ -231,6 +231,10 @@ pub struct Normalisation {
     pub output_std: Vec<f64>,
     /// Physics residual scales.
     pub residual_scales: ResidualScales,
+    /// Input columns the network does not see (held at zero after normalisation; see
+    /// [`crate::InputSet`]).
+    #[serde(default)]
+    pub masked_inputs: Vec<usize>,
 }
 
 fn mean_std(rows: &[f64], dim: usize, col: usize) -> (f64, f64) {
@@ -322,6 +326,7 @@ impl Normalisation {
             output_std.push(s.max(floor));
         }
         Ok(Self {
+            masked_inputs: Vec::new(),
             kind,
             input_mean,
             input_std,
@@ -335,17 +340,32 @@ impl Normalisation {
         })
     }
 
-    /// d(t_normalised)/dt [1/s]: the factor the time tangent starts with.
-    pub fn time_scale(&self) -> f64 {
-        1.0 / self.input_std[TIME_COLUMN]
+    /// These statistics for a network that sees only `inputs`.
+    pub fn with_inputs(mut self, inputs: crate::InputSet) -> Self {
+        self.masked_inputs = inputs.masked_columns(self.kind.input_dim());
+        self
     }
 
-    /// Normalises input rows in place (flat, row-major).
+    /// d(t_normalised)/dt [1/s]: the factor the time tangent starts with (0 when the network
+    /// does not see time: its output then does not depend on it).
+    pub fn time_scale(&self) -> f64 {
+        if self.masked_inputs.contains(&TIME_COLUMN) {
+            0.0
+        } else {
+            1.0 / self.input_std[TIME_COLUMN]
+        }
+    }
+
+    /// Normalises input rows in place (flat, row-major); masked columns become 0.
     pub fn normalise_inputs(&self, rows: &mut [f64]) {
         let d = self.input_mean.len();
         for (i, x) in rows.iter_mut().enumerate() {
             let c = i % d;
-            *x = (*x - self.input_mean[c]) / self.input_std[c];
+            *x = if self.masked_inputs.contains(&c) {
+                0.0
+            } else {
+                (*x - self.input_mean[c]) / self.input_std[c]
+            };
         }
     }
 
@@ -404,6 +424,12 @@ impl Normalisation {
             return Err(format!(
                 "output statistics do not have {} columns",
                 k.output_dim()
+            ));
+        }
+        if let Some(c) = self.masked_inputs.iter().find(|c| **c >= k.input_dim()) {
+            return Err(format!(
+                "masked input column {c} is not below {}",
+                k.input_dim()
             ));
         }
         let s = &self.residual_scales;

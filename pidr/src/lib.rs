@@ -68,7 +68,7 @@ pub mod protocol;
 pub mod record;
 pub mod train;
 
-pub use config::{Implementation, PidrConfig, PidrSpec, Variant};
+pub use config::{Implementation, InputSet, PidrConfig, PidrSpec, Variant};
 pub use data::TrajectoryData;
 pub use error::{Error, Result};
 pub use layout::{ModelKind, Normalisation};

@@ -136,7 +136,7 @@ impl Trainer {
         for tr in training {
             tr.validate()?;
         }
-        let norm = Normalisation::fit(kind, training)?;
+        let norm = Normalisation::fit(kind, training)?.with_inputs(config.network.inputs);
         let data = Prepared::new(kind, &norm, training)?;
         if config.loss.lambda_data > 0.0 && data.gt_rows.is_empty() {
             return Err(Error::InvalidData {

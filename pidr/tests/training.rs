@@ -304,3 +304,50 @@ fn every_ablation_variant_trains_in_both_implementations() {
         }
     }
 }
+
+#[test]
+fn the_controls_see_only_their_inputs() {
+    use pidr::{InputSet, Variant};
+    let data = run("circle / IMU A", &ImuErrors::mems(1, 1.0));
+    for (variant, inputs) in [
+        (Variant::TimeOnly, InputSet::TimeOnly),
+        (Variant::NoTime, InputSet::NoTime),
+    ] {
+        let mut spec = small_spec();
+        spec.variant = Some(variant);
+        spec.training.max_epochs = Some(3);
+        let config = spec.check().unwrap();
+        assert_eq!(config.network.inputs, inputs);
+        let (model, _) = pidr::train(
+            &config,
+            ModelKind::Pidr,
+            std::slice::from_ref(&data),
+            |_| {},
+        )
+        .unwrap();
+        let s = data.imu[40];
+        let mut other = s;
+        other.f_b = nav::Vec3::new(3.0, -2.0, -7.0);
+        other.w_b = nav::Vec3::new(0.5, 0.1, -0.4);
+        let a = model.predict_one(0.8, &s).unwrap();
+        let b = model.predict_one(0.8, &other).unwrap();
+        let c = model.predict_one(40.0, &s).unwrap();
+        match inputs {
+            // same time, other IMU sample: the same output
+            InputSet::TimeOnly => {
+                assert_eq!(a.p_n, b.p_n);
+                assert_ne!(a.p_n, c.p_n);
+            }
+            // same IMU sample, other time: the same output
+            _ => {
+                assert_eq!(a.p_n, c.p_n);
+                assert_ne!(a.p_n, b.p_n);
+            }
+        }
+        // the mask survives a checkpoint
+        let dir = tempfile::tempdir().unwrap();
+        model.save(dir.path()).unwrap();
+        let back = TrainedModel::load_any(dir.path()).unwrap();
+        assert_eq!(back.predict_one(0.8, &other).unwrap().p_n, b.p_n);
+    }
+}

@@ -4,7 +4,8 @@
 //! Grid parameters (all optional): `error_scale` (every IMU error magnitude times this, the
 //! IMU grade), `noise_scale` (white-noise densities only), `gt_rate_hz`, `collocation_points`,
 //! `lambda_data`, `lambda_phys`, `train_size` (first k training trajectories of the primary
-//! split), `max_epochs`. Methods: `ins` (2D INS on the robot, 3D INS on the AUV), `morpi-a`,
+//! split), `max_epochs`, `inputs` (what the networks see: `all`, `time_only`, `no_time`, the
+//! ablation's controls). Methods: `ins` (2D INS on the robot, 3D INS on the AUV), `morpi-a`,
 //! `morpi-g`, `ekf-nhc`, `morpi-pinn`, `pidr`, and the floors `stay-at-start`, `train-mean`,
 //! `motion-prior` (`baselines::floors`). Each run simulates the base dataset with its own
 //! seed, trains what it needs and scores every method on the primary split's test trajectories;
@@ -49,6 +50,10 @@ pub fn schema() -> SweepSchema {
         .with_param("lambda_phys", ParamKind::float(0.0, 1000.0))
         .with_param("train_size", ParamKind::int(1, 7))
         .with_param("max_epochs", ParamKind::int(1, 1_000_000))
+        .with_param(
+            "inputs",
+            ParamKind::choice(&["all", "time_only", "no_time"]),
+        )
 }
 
 /// Simulates the base dataset for one run point: the primary split's training and test
@@ -137,6 +142,13 @@ fn pidr_config(base: &pidr::PidrConfig, run: &RunPoint) -> Result<pidr::PidrConf
     }
     if let Some(e) = run.int_param("max_epochs")? {
         spec.training.max_epochs = Some(e as usize);
+    }
+    if let Some(i) = run.str_param("inputs")? {
+        spec.network.inputs = Some(match i {
+            "time_only" => pidr::InputSet::TimeOnly,
+            "no_time" => pidr::InputSet::NoTime,
+            _ => pidr::InputSet::All,
+        });
     }
     spec.training.seed = Some(run.seed);
     Ok(spec.check()?)
@@ -388,6 +400,7 @@ mod tests {
             epochs: 10,
             ate: Vec::new(),
             track: Vec::new(),
+            consistency: None,
         }
     }
 

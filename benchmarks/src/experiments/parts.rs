@@ -281,6 +281,8 @@ pub fn variant_label(v: Variant) -> &'static str {
         Variant::DataOnly => "Data-only",
         Variant::PhysicsOnly => "Physics-only",
         Variant::VelocityOrientationOnly => "Vel. & orient. loss-only",
+        Variant::TimeOnly => "Control: time only (input t)",
+        Variant::NoTime => "Control: no time (inputs f, w)",
     }
 }
 
@@ -446,6 +448,86 @@ pub fn protocols(study: &mut Study) -> Result<PartResults> {
         let g = evaluate_split(study, &mut part, dataset, name, train, test, ins, ekf_nhc)?;
         part.groups.push(g);
     }
+    // what the paper's numbers would need: the test IMU as collocation points (transductive),
+    // or the test GT in the training set (aided), on the protocols where PiDR has to generalise
+    for (dataset, name, train, test) in [
+        ("rosbot", "robot: unseen path", &rtrain, &unseen),
+        ("auv", "AUV: paper split (unseen missions)", &atrain, &atest),
+    ] {
+        for mode in [Exposure::Transductive, Exposure::Aided] {
+            let g = exposed_split(study, &mut part, dataset, name, train, test, mode)?;
+            part.groups.push(g);
+        }
+    }
     part.wall_s = start.elapsed().as_secs_f64();
     Ok(part)
+}
+
+/// How much of the test trajectories a training may see.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Exposure {
+    /// The test IMU streams join the training as collocation points (no test GT): the paper's
+    /// "collocation points from all trajectories" read literally.
+    Transductive,
+    /// The test trajectories join the training with their GT: the upper bound of recall.
+    Aided,
+}
+
+impl Exposure {
+    /// The suffix of the protocol's group name.
+    pub fn label(&self) -> &'static str {
+        match self {
+            Self::Transductive => "transductive (test IMU as collocation points)",
+            Self::Aided => "aided (test GT in training)",
+        }
+    }
+}
+
+/// PiDR trained on `train` plus what `mode` exposes of `test`, scored on `test` beside the
+/// floors (fitted on `train` alone).
+fn exposed_split(
+    study: &mut Study,
+    part: &mut PartResults,
+    dataset: &str,
+    name: &str,
+    train: &[TrajectoryRecord],
+    test: &[TrajectoryRecord],
+    mode: Exposure,
+) -> Result<Group> {
+    let mut g = Group::new(
+        format!("{name}, {}", mode.label()),
+        names_of(train),
+        names_of(test),
+    );
+    push_floors(&mut g, &mut part.notes, train, test);
+    let mut set: Vec<TrajectoryRecord> = train.to_vec();
+    for r in test {
+        let mut seen = r.clone();
+        if mode == Exposure::Transductive {
+            seen.name = format!("{} (IMU only)", r.name);
+            seen.gt.clear();
+        }
+        set.push(seen);
+    }
+    let label = format!(
+        "PiDR {dataset} [{}] + test {}",
+        g.train.join(","),
+        match mode {
+            Exposure::Transductive => "IMU",
+            Exposure::Aided => "IMU and GT",
+        }
+    );
+    let pc = study.profile.pidr.clone();
+    let (model, rec) = study.train(&label, ModelKind::Pidr, &pc, &set)?;
+    part.trainings.push(rec);
+    for r in test {
+        push(
+            &mut g,
+            &mut part.notes,
+            names::PIDR,
+            &r.name,
+            run_model(&model, names::PIDR, r),
+        );
+    }
+    Ok(g)
 }

@@ -519,6 +519,7 @@ fn protocols_table(part: &PartResults) -> Table {
     t.push_row(row);
     t.with_note(format!("A cell marked{BELOW_FLOOR} does not beat the best floor of its column (stay-at-start, train-mean, motion-prior; see the main tables' notes); 'failed: ...' is a run in which the method could not work, with the reason in the notes."))
         .with_note("Paper protocol on the robot: test trajectories are the training motions recorded by other IMUs. Unseen path: other radius, speed, direction, start heading and timing.")
+        .with_note("Transductive: PiDR trained with the test trajectories' IMU streams as extra collocation points (the paper's 'collocation points from all trajectories', read literally; no test GT). Aided: PiDR trained with the test trajectories and their GT, the upper bound of recall. Both show what the paper's numbers would need of the protocol; the floors are fitted on the training runs alone.")
         .with_note("A network mapping (t, f, w) to absolute position can carry position only through t: under the unseen-path protocol it has no information about where the vehicle is. EKF-NHC uses motion constraints (information the paper's methods do not use) and is the classical aided baseline.")
 }
 
@@ -589,7 +590,7 @@ fn verdict_table(results: &StudyResults) -> Table {
             "protocols" => part
                 .groups
                 .iter()
-                .filter(|g| g.name.contains("unseen path") || g.name.contains("re-recorded"))
+                .filter(|g| g.name == "robot: unseen path" || g.name.contains("re-recorded"))
                 .collect(),
             _ => Vec::new(),
         };
@@ -721,7 +722,7 @@ pub fn write_report(results: &StudyResults, out: &Path) -> Result<()> {
                 tables.push(("protocols".into(), t.clone()));
                 s = s.table(t);
                 for (i, g) in part.groups.iter().enumerate() {
-                    if g.name.contains("unseen path")
+                    if g.name == "robot: unseen path"
                         && part.truth_tracks.keys().any(|k| g.test.contains(k))
                     {
                         s = part_figures(s, part, g, &format!("protocols-{i}"));
