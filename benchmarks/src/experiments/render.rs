@@ -76,7 +76,7 @@ fn below_floor(group: &Group, method: &str) -> bool {
 }
 
 /// Marker for a row that does not beat the best floor.
-const BELOW_FLOOR: &str = " [no better than a floor]";
+const BELOW_FLOOR: &str = " (≤ floor)";
 
 /// The cell of a method that could not run: the failure and its short reason.
 fn failed_cell(group: &Group, method: &str, trajectory: &str) -> Option<Cell> {
@@ -613,7 +613,7 @@ fn verdict_table(results: &StudyResults) -> Table {
             let label = if part.part == "protocols" {
                 g.name.clone()
             } else {
-                format!("{}: {}", part.title, g.name)
+                part.title.clone()
             };
             t.push_row(vec![
                 Cell::text(label),
