@@ -172,7 +172,13 @@ impl OutputDir {
             let parent = atomic::parent_of(&target);
             fs::create_dir_all(&parent)
                 .with_context(|| format!("creating {}", parent.display()))?;
-            fs::rename(self.staging.join(rel), &target)
+            let staged = self.staging.join(rel);
+            // whatever wrote the staged file (a library, an image encoder), it is on disk
+            // before its name is
+            fs::File::open(&staged)
+                .and_then(|f| f.sync_all())
+                .with_context(|| format!("flushing {}", staged.display()))?;
+            fs::rename(&staged, &target)
                 .with_context(|| format!("moving {} into place", target.display()))?;
             dirs.insert(parent);
         }
