@@ -45,15 +45,20 @@ fn mean(v: &[f64]) -> Option<f64> {
     (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
 }
 
-/// The mean PRMSE of `method` over every test trajectory of `group`; `None` unless it was
-/// scored on all of them.
-fn mean_prmse(group: &Group, method: &str) -> Option<f64> {
+/// The mean of `metric` of `method` over every test trajectory of `group`; `None` unless it
+/// was scored on all of them.
+fn mean_over_test(group: &Group, method: &str, metric: fn(&Evaluation) -> f64) -> Option<f64> {
     let v: Vec<f64> = group
         .test
         .iter()
-        .filter_map(|tr| group.get(method, tr).map(|e| e.prmse_m))
+        .filter_map(|tr| group.get(method, tr).map(metric))
         .collect();
     (v.len() == group.test.len()).then(|| mean(&v)).flatten()
+}
+
+/// The mean PRMSE of `method` over every test trajectory of `group`.
+fn mean_prmse(group: &Group, method: &str) -> Option<f64> {
+    mean_over_test(group, method, |e| e.prmse_m)
 }
 
 /// The floor with the lowest mean PRMSE in `group`, with that PRMSE.
@@ -425,14 +430,7 @@ fn ablation_table(part: &PartResults, paper: &PaperTables) -> Table {
         "Ablation on AUV Set-1: MATE [m] averaged over the test missions",
         vec!["Variant".into(), "MATE [m]".into()],
     );
-    let mean_mate = |g: &Group, method: &str| -> Option<f64> {
-        let v: Vec<f64> = g
-            .test
-            .iter()
-            .filter_map(|tr| g.get(method, tr).map(|e| e.mate_m))
-            .collect();
-        (v.len() == g.test.len()).then(|| mean(&v)).flatten()
-    };
+    let mean_mate = |g: &Group, method: &str| mean_over_test(g, method, |e| e.mate_m);
     let floors = part
         .groups
         .iter()
