@@ -140,15 +140,22 @@ pub fn main_table(title: &str, group: &Group, paper: &MainTable) -> Table {
                 prow.and_then(|r| paper.value(key, r, "Average")),
                 dec,
             ));
+            // an error metric improves by a relative change; TDE, a percentage, by points
             let imp = match (avg, ekf_avg) {
+                (Some(a), Some(k)) if m != names::PIDR_EKF && key == "tde_pct" => Some(a - k),
                 (Some(a), Some(k)) if m != names::PIDR_EKF && a > 0.0 => Some((a - k) / a * 100.0),
                 _ => None,
             };
-            row.push(Cell::compare(
-                imp,
-                prow.and_then(|r| paper.value(key, r, &improvement_col)),
-                0,
-            ));
+            row.push(if key == "tde_pct" {
+                // a difference of percentages is not comparable with the paper's ratio
+                Cell::text(imp.map_or_else(|| "—".to_string(), |v| format!("{v:+.1} pp")))
+            } else {
+                Cell::compare(
+                    imp,
+                    prow.and_then(|r| paper.value(key, r, &improvement_col)),
+                    0,
+                )
+            });
             t.push_row(row);
         }
     }
@@ -161,20 +168,27 @@ pub fn main_table(title: &str, group: &Group, paper: &MainTable) -> Table {
     t.with_note("Each cell: ours (paper value, relative difference). Ours: noise-free truth at every GT epoch; paper: its GT.")
         .with_note(floor_note)
         .with_note("A cell 'failed: ...' is a run in which the method could not work (MoRPI without periodic peaks, say); its full reason is in the notes below. Averages are shown only for methods scored on every trajectory.")
-        .with_note("TDE is PRMSE / D x 100 by the paper's own definition; the paper's TDE column does not always follow it (e.g. PiDR R5: PRMSE 0.3 m, TDE 18 %), so large TDE differences partly reflect the paper's inconsistency.")
+        .with_note("TDE is PRMSE / D x 100 by the paper's own definition; the paper's TDE column does not always follow it (its robot table gives PiDR on R5 a PRMSE of 0.3 m with a TDE of 18 %), so large TDE differences partly reflect the paper's inconsistency.")
+        .with_note("Improvement using PiDR-EKF: the relative change (row average minus PiDR-EKF's, over the row's) of PRMSE, MATE and FDE in %; for TDE, itself a percentage, the difference in percentage points (pp), without the paper's ratio beside it.")
         .with_note("MoRPI-A is compared with the paper's 'MoRPI' row (the accelerometer variant of the original MoRPI); MoRPI-G, EKF-NHC have no paper row. MoRPI-PINN is our re-derivation (its internals are not public).")
 }
 
 fn part_figures(mut s: Section, part: &PartResults, group: &Group, dir_prefix: &str) -> Section {
-    let plane_label = if part.dataset == "rosbot" {
+    // the protocols part mixes platforms: its groups say which one they are
+    let platform = if part.dataset == "rosbot" || group.name.starts_with("robot") {
+        "rosbot"
+    } else {
+        "auv"
+    };
+    let plane_label = if platform == "rosbot" {
         "horizontal ATE [m]"
     } else {
         "3D ATE [m]"
     };
     for tr in &group.test {
         let mut plot = TrajectoryPlot::new(format!(
-            "{} {tr}: N-E trajectories ({})",
-            part.dataset, group.name
+            "{platform} {tr}: N-E trajectories ({})",
+            group.name
         ));
         if let Some(truth) = part.truth_tracks.get(tr) {
             plot = plot.with_series(Series::new(
@@ -184,7 +198,7 @@ fn part_figures(mut s: Section, part: &PartResults, group: &Group, dir_prefix: &
             ));
         }
         let mut ate = LineChart::new(
-            format!("{} {tr}: ATE over time ({})", part.dataset, group.name),
+            format!("{platform} {tr}: ATE over time ({})", group.name),
             "time [s]",
             plane_label,
         );
@@ -209,7 +223,7 @@ fn part_figures(mut s: Section, part: &PartResults, group: &Group, dir_prefix: &
         s = s
             .chart(plot.with_clip_to_truth_margin(1.6), format!("figures/{dir_prefix}-{slug}-trajectory"), format!("{tr}: GT and every method in the N-E plane (axes limited to the GT extent; clipped series say so)."))
             .chart(ate.with_log_y(true), format!("figures/{dir_prefix}-{slug}-ate"), format!("{tr}: ATE over time, with the 1-sigma drift of an unaided INS with this IMU (dashed; a linear covariance analysis of the unaided 2D INS (robot) or 3D INS (AUV) along the true path)."));
-        if part.dataset == "auv" {
+        if platform == "auv" {
             if let Some(truth) = part.truth_tracks.get(tr) {
                 let mut depth = LineChart::new(
                     format!("auv {tr}: depth over time"),
@@ -307,7 +321,12 @@ fn losses(part: &PartResults, s: Section) -> Section {
         "total loss",
     )
     .with_log_y(true);
-    for t in &part.trainings {
+    let mut seen = std::collections::BTreeSet::new();
+    for t in part
+        .trainings
+        .iter()
+        .filter(|t| seen.insert(t.label.clone()))
+    {
         let pts: Vec<&[f64; 4]> = t
             .curve
             .iter()
@@ -341,7 +360,12 @@ fn training_table(part: &PartResults, paper: &PaperTables) -> Table {
             "Stop".into(),
         ],
     );
-    for r in &part.trainings {
+    let mut seen = std::collections::BTreeSet::new();
+    for r in part
+        .trainings
+        .iter()
+        .filter(|r| seen.insert(r.label.clone()))
+    {
         t.push_row(vec![
             Cell::text(&r.label),
             Cell::number(r.epochs as f64, 0),
@@ -661,6 +685,26 @@ fn notes_paragraph(part: &PartResults, s: Section) -> Section {
     s.paragraph(text)
 }
 
+/// The training budget actually used, from the training records (never the profile's free
+/// text): the range of epochs and of optimisation steps per training.
+fn training_budget(results: &StudyResults) -> String {
+    let runs: Vec<&super::results::TrainingRecord> =
+        results.parts.iter().flat_map(|p| &p.trainings).collect();
+    let range = |v: Vec<u64>| match (v.iter().min(), v.iter().max()) {
+        (Some(a), Some(b)) if a == b => a.to_string(),
+        (Some(a), Some(b)) => format!("{a} to {b}"),
+        _ => "-".into(),
+    };
+    if runs.is_empty() {
+        return "no training".into();
+    }
+    format!(
+        "{} epochs and {} optimisation steps per training",
+        range(runs.iter().map(|r| r.epochs as u64).collect()),
+        range(runs.iter().map(|r| r.steps).collect())
+    )
+}
+
 /// Builds the report of a study and writes it, with every table as Markdown and CSV under
 /// `tables/`, into `out`.
 ///
@@ -668,12 +712,13 @@ fn notes_paragraph(part: &PartResults, s: Section) -> Section {
 /// Rendering or I/O failures, naming the file.
 pub fn write_report(results: &StudyResults, out: &Path) -> Result<()> {
     let paper = PaperTables::load()?;
+    let budget = training_budget(results);
     let mut report = Report::new("pidr-bench: the PiDR study re-done on simulated data").with_intro(format!(
-        "Profile `{}` ({}), seed {}, pidr-bench {}. Every number below was regenerated from seeds in this run \
+        "Profile `{}` ({budget}), seed {}, pidr-bench {}. Every number below was regenerated from seeds in this run \
          (wall time {:.0} s); each table cell shows our value with the paper's printed value and the relative \
          difference beside it. The data are simulated stand-ins for the paper's recordings (see the README), so \
          agreement is not expected cell by cell: what matters is which methods work under which protocol.",
-        results.profile, results.profile_description, results.seed, results.crate_version, results.wall_s
+        results.profile, results.seed, results.crate_version, results.wall_s
     ));
     let tables_dir = out.join("tables");
     let mut tables: Vec<(String, Table)> = Vec::new();
@@ -690,11 +735,7 @@ pub fn write_report(results: &StudyResults, out: &Path) -> Result<()> {
                     &paper.auv
                 };
                 if let Some(g) = part.groups.first() {
-                    let t = main_table(
-                        &format!("{} ({}): ours vs paper {}", part.title, g.name, pt.label),
-                        g,
-                        pt,
-                    );
+                    let t = main_table(&format!("{}: ours beside the paper's", part.title), g, pt);
                     tables.push((part.part.clone(), t.clone()));
                     s = s.table(t);
                     if let Some(c) = consistency_table(&part.title, g) {
