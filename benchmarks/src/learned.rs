@@ -146,11 +146,6 @@ pub fn run_pidr_ekf(
             }
             Ok(())
         })
-        .map_err(anyhow::Error::from)
-        .and_then(|est| {
-            nav::plausibility::check_solution(&rec.imu, &rec.initial(), &est)?;
-            Ok(est)
-        })
         .with_context(|| format!("PiDR-EKF on {}", rec.name))?;
     let mut e = score(names::PIDR_EKF, rec, &est)?;
     let nis = filter

@@ -12,7 +12,7 @@ fn main() -> std::process::ExitCode {
     match benchmarks::commands::run(cli) {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {}", benchmarks::commands::error_text(&e));
+            eprintln!("error: {}", benchmarks::errors::error_text(&e));
             std::process::ExitCode::FAILURE
         }
     }

@@ -182,11 +182,15 @@ pub fn track_of(poses: &[PoseSample]) -> Vec<[f64; 4]> {
         .collect()
 }
 
-/// Scores a dense estimate (one pose per IMU epoch) at the truth's GT epochs.
+/// Checks a dense estimate (one pose per IMU epoch of `rec`) for blow-ups
+/// ([`nav::plausibility::check_solution`]) and scores it at every reference epoch: every
+/// method of the study and the sweeps is scored here, so none is scored unchecked.
 ///
 /// # Errors
-/// No overlap or non-finite errors.
+/// A blown-up estimate (naming the epoch), no overlap or non-finite errors.
 pub fn score(method: &str, rec: &TrajectoryRecord, estimate: &[PoseSample]) -> Result<Evaluation> {
+    nav::plausibility::check_solution(&rec.imu, &rec.initial(), estimate)
+        .with_context(|| format!("{method} on {}", rec.name))?;
     let m = evaluate_at_truth_epochs(
         estimate,
         &rec.truth_at_gt,
@@ -251,10 +255,6 @@ pub fn run_ekf_nhc(config: &BaselinesConfig, rec: &TrajectoryRecord) -> Result<E
             }
             Ok(())
         })
-        .and_then(|est| {
-            nav::plausibility::check_solution(&rec.imu, &rec.initial(), &est)?;
-            Ok(est)
-        })
         .with_context(|| format!("{} on {}", names::EKF_NHC, rec.name))?;
     let mut e = score(names::EKF_NHC, rec, &est)?;
     e.consistency = Some(FilterConsistency {
@@ -274,7 +274,7 @@ pub fn run_navigator(
     rec: &TrajectoryRecord,
 ) -> Result<Evaluation> {
     let est = nav
-        .navigate_checked(&rec.imu, &rec.initial())
+        .navigate(&rec.imu, &rec.initial())
         .with_context(|| format!("{display} on {}", rec.name))?;
     score(display, rec, &est)
 }
@@ -324,11 +324,6 @@ pub fn run_model(
 ) -> Result<Evaluation> {
     let est = model
         .predict(&rec.imu)
-        .map_err(anyhow::Error::from)
-        .and_then(|est| {
-            nav::plausibility::check_solution(&rec.imu, &rec.initial(), &est)?;
-            Ok(est)
-        })
         .with_context(|| format!("{display} on {}", rec.name))?;
     score(display, rec, &est)
 }

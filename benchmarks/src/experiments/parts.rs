@@ -37,13 +37,9 @@ fn push(
     trajectory: &str,
     r: Result<Evaluation>,
 ) {
-    if let Err(e) = &r {
-        notes.push(format!(
-            "{method} on {trajectory} failed: {}",
-            crate::commands::error_text(e)
-        ));
+    if let Some(f) = group.record(method, trajectory, r) {
+        notes.push(format!("{method} on {trajectory} failed: {}", f.reason));
     }
-    group.record(method, trajectory, r);
 }
 
 /// Fits the floors on `train` and scores them on every test record.

@@ -70,16 +70,27 @@ impl Group {
             failures: Vec::new(),
         }
     }
-    /// Keeps a score, or the failure that took its place.
-    pub fn record(&mut self, method: &str, trajectory: &str, r: anyhow::Result<Evaluation>) {
+    /// Keeps a score, or the failure that took its place (returned).
+    pub fn record(
+        &mut self,
+        method: &str,
+        trajectory: &str,
+        r: anyhow::Result<Evaluation>,
+    ) -> Option<&Failure> {
         match r {
-            Ok(e) => self.evaluations.push(e),
-            Err(e) => self.failures.push(Failure {
-                method: method.into(),
-                trajectory: trajectory.into(),
-                reason: crate::commands::error_text(&e),
-                cause: e.root_cause().to_string(),
-            }),
+            Ok(e) => {
+                self.evaluations.push(e);
+                None
+            }
+            Err(e) => {
+                self.failures.push(Failure {
+                    method: method.into(),
+                    trajectory: trajectory.into(),
+                    reason: crate::errors::error_text(&e),
+                    cause: e.root_cause().to_string(),
+                });
+                self.failures.last()
+            }
         }
     }
     /// The failure of `method` on `trajectory`, if it failed.
