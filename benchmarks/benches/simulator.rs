@@ -24,7 +24,7 @@ fn simulator(c: &mut Criterion) {
     g.sample_size(10);
     g.throughput(Throughput::Elements(n));
     g.bench_function("truth+ideal IMU (auv-t10, 400 s at 100 Hz)", |b| {
-        b.iter(|| black_box(sim::simulate::simulate_ideal(&scenario).expect("simulates")))
+        b.iter(|| black_box(sim::simulate::simulate_ideal(&scenario, 0).expect("simulates")))
     });
     g.bench_function("truth+ideal IMU+errors+GT (auv-t10)", |b| {
         b.iter(|| black_box(sim::simulate(&scenario, 0).expect("simulates")))
@@ -54,7 +54,7 @@ fn simulator(c: &mut Criterion) {
             })
         },
     );
-    let ideal = sim::simulate::simulate_ideal(&scenario).expect("simulates");
+    let ideal = sim::simulate::simulate_ideal(&scenario, 0).expect("simulates");
     let imu = &scenario.imus()[0];
     let rates = ideal.imus[0].rates.clone();
     g.throughput(Throughput::Elements(rates.len() as u64));

@@ -31,7 +31,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let mut best_full = f64::INFINITY;
         for _ in 0..repeats {
             let t0 = Instant::now();
-            let ideal = sim::simulate::simulate_ideal(&s)?;
+            let ideal = sim::simulate::simulate_ideal(&s, 0)?;
             best_ideal = best_ideal.min(t0.elapsed().as_secs_f64());
             std::hint::black_box(&ideal);
             let t0 = Instant::now();

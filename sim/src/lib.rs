@@ -8,6 +8,7 @@
 pub mod allan;
 pub mod datasets;
 pub mod earth_model;
+pub mod environment;
 pub mod error;
 pub mod errors;
 pub mod groundtruth;

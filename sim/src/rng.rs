@@ -52,6 +52,10 @@ pub enum Term {
     AccelRandomWalkIntegral,
     /// Gyro random walk: as [`Term::AccelBiasInstabilityIntegral`].
     GyroRandomWalkIntegral,
+    /// Water current of a run (`sim::environment::current`).
+    Current,
+    /// Speed variation of a run (`sim::environment::speed`).
+    SpeedVariation,
 }
 
 impl Term {

@@ -79,26 +79,27 @@ impl SimulationOutput {
     }
 }
 
-/// The truth generator of a scenario.
-pub fn truth_of(scenario: &Scenario) -> Truth {
+/// The truth generator of Monte Carlo run `run` of a scenario (its motion in the run's
+/// environment, [`Scenario::motion_of_run`]).
+pub fn truth_of(scenario: &Scenario, run: u64) -> Truth {
     Truth::new(
-        scenario.motion().clone(),
+        scenario.motion_of_run(run),
         scenario.earth_model(),
         scenario.origin(),
     )
 }
 
-/// The truth and ideal IMU signals of a scenario (no errors, no ground truth).
+/// The truth and ideal IMU signals of run `run` of a scenario (no errors, no ground truth).
 ///
 /// # Errors
 /// As [`Truth::generate`].
-pub fn simulate_ideal(scenario: &Scenario) -> Result<TruthRun> {
-    ideal_streams(scenario, ImuStreams::RatesAndIncrements)
+pub fn simulate_ideal(scenario: &Scenario, run: u64) -> Result<TruthRun> {
+    ideal_streams(scenario, run, ImuStreams::RatesAndIncrements)
 }
 
-fn ideal_streams(scenario: &Scenario, streams: ImuStreams) -> Result<TruthRun> {
+fn ideal_streams(scenario: &Scenario, run: u64, streams: ImuStreams) -> Result<TruthRun> {
     let mounts: Vec<Mounting> = scenario.imus().iter().map(|i| i.mounting).collect();
-    truth_of(scenario).generate(
+    truth_of(scenario, run).generate(
         scenario.imu_rate_hz(),
         scenario.intervals(),
         &mounts,
@@ -128,7 +129,7 @@ pub fn simulate_streams(
     run: u64,
     streams: ImuStreams,
 ) -> Result<SimulationOutput> {
-    let ideal = ideal_streams(scenario, streams)?;
+    let ideal = ideal_streams(scenario, run, streams)?;
     let rate = scenario.imu_rate_hz();
     let seed = scenario.seed();
     let imus = scenario

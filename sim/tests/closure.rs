@@ -69,7 +69,12 @@ fn max_error(truth: &[PoseSample], nav: impl Iterator<Item = PoseSample>, planar
 /// Closure errors of every IMU of `scenario` with its own Earth model's mechanization
 /// (`planar`: the planar mechanization instead, horizontal error).
 fn closure(scenario: &Scenario, planar: bool) -> Vec<Closure> {
-    let run = simulate_ideal(scenario).expect("simulates");
+    closure_of_run(scenario, 0, planar)
+}
+
+/// As [`closure`], for Monte Carlo run `run` (whose environment draws differ).
+fn closure_of_run(scenario: &Scenario, run_index: u64, planar: bool) -> Vec<Closure> {
+    let run = simulate_ideal(scenario, run_index).expect("simulates");
     let frame = LocalFrame::new(scenario.origin());
     let earth = scenario.earth_model();
     let mut out = Vec::new();
@@ -413,4 +418,68 @@ fn full_model_rate_error_on_a_circle_is_far_below_the_trapezoid_tilt_drift() {
         e100 * MIN_IMPROVEMENT < trapezoid,
         "measured {e100:.3e} m, trapezoid prediction {trapezoid:.3e} m"
     );
+}
+
+/// A dive-turn-climb mission through a strong, varying 3D current: the velocity over ground
+/// is the velocity through the water plus the current, and the IMU senses the current's
+/// acceleration; the closure must hold as in still water.
+const CURRENT_MISSION: &str = r#"
+duration_s = 400.0
+[trajectory]
+kind = "mission"
+start_position_m = [0.0, 0.0, 5.0]
+start_heading_deg = 30.0
+speed_mps = 0.9
+turn_radius_m = 15.0
+[[trajectory.legs]]
+length_m = 150.0
+depth_m = 25.0
+[[trajectory.legs]]
+turn_deg = 100.0
+length_m = 60.0
+depth_m = 30.0
+speed_mps = 0.7
+[[trajectory.legs]]
+turn_deg = -150.0
+length_m = 180.0
+depth_m = 10.0
+[current]
+speed_mps = [0.5, 0.5]
+variation_sigma_mps = 0.1
+correlation_time_s = 120.0
+shortest_period_s = 30.0
+vertical_sigma_mps = 0.05
+[speed_variation]
+run_sigma = 0.05
+fluctuation_sigma = 0.03
+"#;
+
+#[test]
+fn an_auv_mission_in_a_strong_3d_current_closes_on_the_full_earth_model() {
+    let s = scenario_with(
+        "current",
+        CURRENT_MISSION,
+        EarthModelKind::Full,
+        100.0,
+        IMUS,
+    );
+    for run in [0, 7] {
+        let motion = s.motion_of_run(run);
+        let c = motion.environment().current.as_ref().expect("a current");
+        assert!((c.mean_n.norm() - 0.5).abs() < 1e-12);
+        for c in closure_of_run(&s, run, false) {
+            assert!(
+                c.increments < INCREMENT_BOUND_M,
+                "run {run} {}: increments {:.3e} m",
+                c.imu,
+                c.increments
+            );
+            assert!(
+                c.rates < RATE_BOUND_M,
+                "run {run} {}: rates {:.3e} m",
+                c.imu,
+                c.rates
+            );
+        }
+    }
 }

@@ -21,7 +21,7 @@ fn scenario(body: &str) -> Scenario {
 #[test]
 fn level_imu_at_rest_senses_minus_g_along_z_and_the_earth_rate_on_the_full_model() {
     let s = scenario("earth_model = \"full\"\n[trajectory]\nkind = \"static\"\nduration_s = 5.0\n[[imus]]\nname = \"a\"");
-    let run = simulate_ideal(&s).expect("simulates");
+    let run = simulate_ideal(&s, 0).expect("simulates");
     let lat = 32.8 * DEG;
     let g = normal_gravity(lat, 0.0);
     for x in &run.imus[0].rates {
@@ -43,7 +43,7 @@ fn level_imu_at_rest_senses_minus_g_along_z_and_the_earth_rate_on_the_full_model
 #[test]
 fn level_imu_at_rest_senses_minus_g0_and_no_rotation_on_the_flat_model() {
     let s = scenario("earth_model = \"flat\"\n[trajectory]\nkind = \"static\"\nduration_s = 5.0\nheading_deg = 75.0\n[[imus]]\nname = \"a\"");
-    let run = simulate_ideal(&s).expect("simulates");
+    let run = simulate_ideal(&s, 0).expect("simulates");
     let g0 = normal_gravity(32.8 * DEG, 0.0);
     for x in &run.imus[0].rates {
         assert!(
@@ -58,7 +58,7 @@ fn level_imu_at_rest_senses_minus_g0_and_no_rotation_on_the_flat_model() {
 #[test]
 fn heading_rotates_the_sensed_earth_rate_into_body_axes() {
     let s = scenario("earth_model = \"full\"\n[trajectory]\nkind = \"static\"\nduration_s = 1.0\nheading_deg = 90.0\n[[imus]]\nname = \"a\"");
-    let run = simulate_ideal(&s).expect("simulates");
+    let run = simulate_ideal(&s, 0).expect("simulates");
     let lat = 32.8 * DEG;
     // facing east: the north Earth-rate component lies along body -y
     let w = run.imus[0].rates[0].w_b;
@@ -74,7 +74,7 @@ fn spinning_imu_on_a_lever_arm_senses_the_centripetal_acceleration() {
     let s = scenario(
         "earth_model = \"flat\"\n[trajectory]\nkind = \"segments\"\n[[trajectory.segments]]\nkind = \"turn\"\nangle_deg = 1000.0\nrate_deg_per_s = 28.64788975654116\nramp_s = 2.0\n[[imus]]\nname = \"a\"\nlever_arm_m = [0.4, 0.0, 0.0]",
     );
-    let run = simulate_ideal(&s).expect("simulates");
+    let run = simulate_ideal(&s, 0).expect("simulates");
     let x = &run.imus[0].rates[1000]; // t = 10 s, constant rate
     let w: f64 = 0.5;
     assert!((x.w_b.z() - w).abs() < ROUND_OFF);
@@ -87,7 +87,7 @@ fn mounting_rotation_resolves_the_signal_in_imu_axes() {
     // IMU turned by 90 deg about z: body x is IMU -y... a level IMU at rest still senses -g on z,
     // and an IMU rolled by 180 deg senses +g on its z
     let s = scenario("earth_model = \"flat\"\n[trajectory]\nkind = \"static\"\nduration_s = 1.0\n[[imus]]\nname = \"a\"\nmounting_deg = [180.0, 0.0, 0.0]");
-    let run = simulate_ideal(&s).expect("simulates");
+    let run = simulate_ideal(&s, 0).expect("simulates");
     let g0 = normal_gravity(32.8 * DEG, 0.0);
     assert!((run.imus[0].rates[0].f_b.z() - g0).abs() < ROUND_OFF);
 }
@@ -101,13 +101,13 @@ fn increment_quadrature_error_is_at_round_off_level() {
     /// unit-size values is ~1e-15; a quadrature error would show at 1e-10 and above.
     const REL_TOL: f64 = 1e-13;
     let body = "earth_model = \"full\"\n[trajectory]\nkind = \"snake\"\nperiod_s = 2.5\namplitude_deg = 40.0\nstart_s = 1.0\nend_s = 19.0\n[trajectory.base]\nkind = \"segments\"\nstart_speed_mps = 1.1\n[[trajectory.base.segments]]\nkind = \"straight\"\nduration_s = 20.0\n[[imus]]\nname = \"a\"\nlever_arm_m = [0.3, 0.1, -0.2]\nmounting_deg = [3.0, 4.0, 5.0]";
-    let coarse = simulate_ideal(&scenario(body)).expect("simulates");
+    let coarse = simulate_ideal(&scenario(body), 0).expect("simulates");
     let fine_s = Scenario::from_toml_str(
         &format!("name = \"t\"\nseed = 3\nimu_rate_hz = 800.0\n{body}"),
         "<test>",
     )
     .expect("valid");
-    let fine = simulate_ideal(&fine_s).expect("simulates");
+    let fine = simulate_ideal(&fine_s, 0).expect("simulates");
     let (c, f) = (&coarse.imus[0].increments, &fine.imus[0].increments);
     assert_eq!(f.len(), 8 * c.len());
     let scale_dv = c.iter().map(|x| x.dv.norm()).fold(0.0, f64::max);
@@ -136,8 +136,8 @@ fn random_access_kinematics_match_the_sequential_pass() {
     /// smooth velocity differ at round-off level.
     const POS_TOL_M: f64 = 1e-9;
     let s = scenario("earth_model = \"full\"\n[trajectory]\nkind = \"circle\"\nradius_m = 10.0\nspeed_mps = 2.0\nduration_s = 30.0\n[[imus]]\nname = \"a\"");
-    let run = simulate_ideal(&s).expect("simulates");
-    let truth = sim::simulate::truth_of(&s);
+    let run = simulate_ideal(&s, 0).expect("simulates");
+    let truth = sim::simulate::truth_of(&s, 0);
     for k in [0usize, 1, 777, 1500, 2999, 3000] {
         let a = &run.kinematics[k];
         let b = truth.kinematics_at(a.t).expect("valid time");

@@ -268,7 +268,7 @@ fn duration_defaults_to_the_trajectory_and_longer_runs_hold_the_final_motion() {
     let s = parse(BASE).expect("valid");
     assert_eq!(s.duration_s(), 20.0);
     let longer = parse(&BASE.replace("seed = 5", "seed = 5\nduration_s = 30.0")).expect("valid");
-    let run = sim::simulate::simulate_ideal(&longer).expect("simulates");
+    let run = sim::simulate::simulate_ideal(&longer, 0).expect("simulates");
     let last = run.kinematics.last().expect("epochs");
     assert_eq!(last.t, 30.0);
     assert!(

@@ -17,7 +17,7 @@ fn flat(body: &str) -> Scenario {
 #[test]
 fn circle_stays_on_its_circle_including_the_ramps() {
     let s = flat("[trajectory]\nkind = \"circle\"\nradius_m = 4.0\nspeed_mps = 1.5\nduration_s = 60.0\nstart_heading_deg = 30.0\ndirection = \"ccw\"");
-    let run = simulate_ideal(&s).expect("simulates");
+    let run = simulate_ideal(&s, 0).expect("simulates");
     // counter-clockwise from heading 30 deg: the centre is 4 m to the left
     let h = 30.0 * nav::units::DEG;
     let centre = nalgebra::Vector3::new(
@@ -39,7 +39,7 @@ fn circle_stays_on_its_circle_including_the_ramps() {
 fn rectangle_straights_lie_on_the_sides_and_corners_turn_90_degrees() {
     let (l, w, r, v) = (12.0, 7.0, 1.5, 0.8);
     let s = flat(&format!("[trajectory]\nkind = \"rectangle\"\nlength_m = {l}\nwidth_m = {w}\nspeed_mps = {v}\ncorner_radius_m = {r}\nduration_s = 200.0"));
-    let run = simulate_ideal(&s).expect("simulates");
+    let run = simulate_ideal(&s, 0).expect("simulates");
     let motion = s.motion();
     // the first straight starts at the set-back d after the corner (-d, 0); find d from the
     // first straight's end: the path's northmost point is the side at north = l - d
@@ -113,7 +113,7 @@ fn snake_weaves_with_the_given_amplitude_and_period() {
         a * omega
     );
     // lateral swing of the integrated path: y' = v sin(A sin(omega t)), peak to peak about
-    let run = simulate_ideal(&s).expect("simulates");
+    let run = simulate_ideal(&s, 0).expect("simulates");
     let lateral: Vec<f64> = run
         .kinematics
         .iter()
@@ -174,7 +174,7 @@ duration_s = 3.0"#,
         end.heading
     );
     assert_eq!((end.speed, end.pitch), (0.0, 0.0));
-    let run = simulate_ideal(&s).expect("simulates");
+    let run = simulate_ideal(&s, 0).expect("simulates");
     let last = run.kinematics.last().expect("epochs");
     assert!(
         (last.p_n.z() - (10.0 + 17.0 - 0.5)).abs() < 1e-6,
@@ -200,8 +200,8 @@ length_m = 60.0
 speed_mps = 1.5
 depth_m = 24.0"#,
     );
-    let run = simulate_ideal(&s).expect("simulates");
-    let truth = sim::simulate::truth_of(&s);
+    let run = simulate_ideal(&s, 0).expect("simulates");
+    let truth = sim::simulate::truth_of(&s, 0);
     // the end of the first leg: the start of the turn phase
     let turn_start = s
         .motion()

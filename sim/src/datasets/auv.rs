@@ -29,13 +29,14 @@
 //! mean 3D INS PRMSE 494 m over T1-T13, 491 m over the test missions T10, T11, T13 (paper:
 //! 528 m).
 
-use super::{table, DatasetTrajectory, Split};
+use super::{table, DatasetTrajectory, Platform, Split};
+use crate::environment::{CurrentSpec, SpeedVariationSpec};
 use crate::scenario::{EarthModelKind, GroundTruthSpec, ImuSpec, OriginSpec, ScenarioSpec};
 use crate::trajectory::{LegSpec, MissionSpec, TrajectorySpec};
 use crate::Result;
 
 /// Mission duration \[s\] (6.6 min).
-const DURATION_S: f64 = 396.0;
+pub(super) const DURATION_S: f64 = 396.0;
 /// Fixed turn-on bias of the accelerometers \[mg\].
 const ACCEL_BIAS_MG: [f64; 3] = [0.4, -0.3, 0.5];
 /// Fixed turn-on bias of the gyros [deg/h].
@@ -43,7 +44,8 @@ const GYRO_BIAS_DEG_PER_H: [f64; 3] = [2.4, -2.1, 2.5];
 /// In-run bias stability (Allan floor) of the accelerometers \[mg\] and gyros [deg/h].
 const ACCEL_IN_RUN_MG: f64 = 0.025;
 const GYRO_IN_RUN_DEG_PER_H: f64 = 0.25;
-/// Speeds of the training, test and other missions [m/s].
+/// Speeds the leg lengths were laid out for [m/s]: training missions, test missions, others
+/// (the paper's mission totals: 286 m per training mission, 328 m per test mission).
 const V_TRAIN: f64 = 0.72;
 const V_TEST: f64 = 0.83;
 const V_OTHER: f64 = 0.78;
@@ -52,6 +54,10 @@ const V_OTHER: f64 = 0.78;
 type Leg = (f64, f64, Option<f64>, Option<f64>);
 
 struct Mission {
+    /// Speed the legs were laid out for [m/s].
+    layout_speed: f64,
+    /// Nominal speed through the water [m/s]; leg lengths and leg speeds scale by
+    /// `speed / layout_speed`, so the pattern still fills the 6.6 min.
     speed: f64,
     heading_deg: f64,
     depth_m: f64,
@@ -60,13 +66,14 @@ struct Mission {
 }
 
 const fn m(
-    speed: f64,
+    (layout_speed, speed): (f64, f64),
     heading_deg: f64,
     depth_m: f64,
     max_pitch_deg: f64,
     legs: &'static [Leg],
 ) -> Mission {
     Mission {
+        layout_speed,
         speed,
         heading_deg,
         depth_m,
@@ -79,7 +86,7 @@ const fn m(
 const MISSIONS: [Mission; 13] = [
     // T1 racetrack
     m(
-        V_TRAIN,
+        (V_TRAIN, 0.64),
         0.0,
         10.0,
         10.0,
@@ -91,7 +98,7 @@ const MISSIONS: [Mission; 13] = [
     ),
     // T2 square
     m(
-        V_TRAIN,
+        (V_TRAIN, 0.80),
         45.0,
         8.0,
         10.0,
@@ -104,7 +111,7 @@ const MISSIONS: [Mission; 13] = [
     ),
     // T3 zigzag
     m(
-        V_TRAIN,
+        (V_TRAIN, 0.68),
         90.0,
         6.0,
         10.0,
@@ -118,7 +125,7 @@ const MISSIONS: [Mission; 13] = [
     ),
     // T4 lawnmower
     m(
-        V_OTHER,
+        (V_OTHER, 0.74),
         90.0,
         12.0,
         10.0,
@@ -130,7 +137,7 @@ const MISSIONS: [Mission; 13] = [
     ),
     // T5 triangle
     m(
-        V_TRAIN,
+        (V_TRAIN, 0.76),
         0.0,
         12.0,
         10.0,
@@ -142,7 +149,7 @@ const MISSIONS: [Mission; 13] = [
     ),
     // T6 L with climb
     m(
-        V_TRAIN,
+        (V_TRAIN, 0.66),
         270.0,
         25.0,
         10.0,
@@ -153,7 +160,7 @@ const MISSIONS: [Mission; 13] = [
     ),
     // T7 Z
     m(
-        V_TRAIN,
+        (V_TRAIN, 0.82),
         0.0,
         10.0,
         10.0,
@@ -165,7 +172,7 @@ const MISSIONS: [Mission; 13] = [
     ),
     // T8 yo-yo
     m(
-        V_TRAIN,
+        (V_TRAIN, 0.68),
         30.0,
         5.0,
         15.0,
@@ -178,7 +185,7 @@ const MISSIONS: [Mission; 13] = [
     ),
     // T9 pentagon
     m(
-        V_OTHER,
+        (V_OTHER, 0.86),
         0.0,
         8.0,
         10.0,
@@ -192,7 +199,7 @@ const MISSIONS: [Mission; 13] = [
     ),
     // T10 lawnmower (test)
     m(
-        V_TEST,
+        (V_TEST, 0.76),
         0.0,
         10.0,
         10.0,
@@ -206,7 +213,7 @@ const MISSIONS: [Mission; 13] = [
     ),
     // T11 deep dive (test)
     m(
-        V_TEST,
+        (V_TEST, 0.90),
         120.0,
         5.0,
         12.0,
@@ -218,7 +225,7 @@ const MISSIONS: [Mission; 13] = [
     ),
     // T12 racetrack with speed changes
     m(
-        V_OTHER,
+        (V_OTHER, 0.78),
         315.0,
         20.0,
         10.0,
@@ -230,7 +237,7 @@ const MISSIONS: [Mission; 13] = [
     ),
     // T13 square with speed changes (test)
     m(
-        V_TEST,
+        (V_TEST, 0.80),
         200.0,
         15.0,
         10.0,
@@ -249,7 +256,9 @@ pub(super) fn scenario_names() -> Vec<String> {
         .collect()
 }
 
-fn imu() -> Result<ImuSpec> {
+/// The mission IMU: the `tactical-mems` preset with the calibrated turn-on biases and in-run
+/// floors above.
+pub(super) fn imu() -> Result<ImuSpec> {
     let (a, g) = (ACCEL_BIAS_MG, GYRO_BIAS_DEG_PER_H);
     let text = format!(
         "[accel]\nturn_on_bias_mg = 0.0\nturn_on_bias_fixed_mg = [{}, {}, {}]\nbias_instability_mg = {}\n\
@@ -267,54 +276,84 @@ fn imu() -> Result<ImuSpec> {
     })
 }
 
+/// The post-processed INS/DVL reference at 1 Hz.
+pub(super) fn ground_truth() -> GroundTruthSpec {
+    GroundTruthSpec {
+        rate_hz: 1.0,
+        position_noise_m: [0.5, 0.5, 0.1],
+        velocity_noise_mps: [0.02; 3],
+        attitude_noise_deg: [0.01, 0.01, 0.02],
+    }
+}
+
+/// A mission scenario: 6.6 min at 100 Hz on the full Earth model, the mission IMU, the
+/// reference GT, and the given current and speed variation.
+pub(super) fn mission_scenario(
+    name: &str,
+    description: String,
+    seed: u64,
+    mission: MissionSpec,
+    current: Option<CurrentSpec>,
+    speed_variation: Option<SpeedVariationSpec>,
+) -> Result<ScenarioSpec> {
+    Ok(ScenarioSpec {
+        name: name.into(),
+        description,
+        seed,
+        duration_s: Some(DURATION_S),
+        imu_rate_hz: Some(100.0),
+        earth_model: EarthModelKind::Full,
+        origin: OriginSpec::default(),
+        trajectory: TrajectorySpec::Mission(mission),
+        current,
+        speed_variation,
+        ground_truth: ground_truth(),
+        imus: vec![imu()?],
+    })
+}
+
 pub(super) fn spec(name: &str) -> Result<Option<ScenarioSpec>> {
     let Some(i) = scenario_names().iter().position(|n| n == name) else {
         return Ok(None);
     };
     let mission = &MISSIONS[i];
+    let scale = mission.speed / mission.layout_speed;
     let legs = mission
         .legs
         .iter()
         .map(|&(turn_deg, length_m, depth_m, speed_mps)| LegSpec {
             turn_deg,
-            length_m,
+            length_m: length_m * scale,
             depth_m,
-            speed_mps,
+            speed_mps: speed_mps.map(|v| v * scale),
         })
         .collect();
-    Ok(Some(ScenarioSpec {
-        name: name.into(),
-        description: format!("AUV mission T{} (6.6 min)", i + 1),
-        seed: 201 + i as u64,
-        duration_s: Some(DURATION_S),
-        imu_rate_hz: Some(100.0),
-        earth_model: EarthModelKind::Full,
-        origin: OriginSpec::default(),
-        trajectory: TrajectorySpec::Mission(MissionSpec {
-            start_position_m: [0.0, 0.0, mission.depth_m],
-            start_heading_deg: mission.heading_deg,
-            speed_mps: mission.speed,
-            start_still_s: 0.0,
-            turn_radius_m: 15.0,
-            max_pitch_deg: mission.max_pitch_deg,
-            pitch_ramp_s: 5.0,
-            speed_ramp_s: 10.0,
-            legs,
-        }),
-        ground_truth: GroundTruthSpec {
-            rate_hz: 1.0,
-            position_noise_m: [0.5, 0.5, 0.1],
-            velocity_noise_mps: [0.02; 3],
-            attitude_noise_deg: [0.01, 0.01, 0.02],
-        },
-        imus: vec![imu()?],
-    }))
+    let spec = MissionSpec {
+        start_position_m: [0.0, 0.0, mission.depth_m],
+        start_heading_deg: mission.heading_deg,
+        speed_mps: mission.speed,
+        start_still_s: 0.0,
+        turn_radius_m: 15.0,
+        max_pitch_deg: mission.max_pitch_deg,
+        pitch_ramp_s: 5.0,
+        speed_ramp_s: 10.0,
+        legs,
+    };
+    Ok(Some(mission_scenario(
+        name,
+        format!("AUV mission T{} (6.6 min)", i + 1),
+        201 + i as u64,
+        spec,
+        Some(CurrentSpec::default()),
+        Some(SpeedVariationSpec::default()),
+    )?))
 }
 
 pub(super) fn dataset() -> super::Dataset {
     let names = |v: &[u32]| v.iter().map(|i| format!("T{i}")).collect();
     super::Dataset {
         name: "auv".into(),
+        platform: Platform::Auv,
         description: "AUV missions T1-T13, 6.6 min each; primary split trains on T1-T3, T5-T8 and tests on T10, T11, T13".into(),
         trajectories: (1..=MISSIONS.len())
             .map(|i| DatasetTrajectory {

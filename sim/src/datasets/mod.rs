@@ -2,8 +2,10 @@
 //!
 //! | dataset | scenarios | trajectories | stands in for |
 //! |---|---|---|---|
-//! | `rosbot` | `rosbot-circle`, `rosbot-rect` | R1-R3 (circle; IMUs `dot-a`, `dot-b`, `dot-c`), R4-R6 (rectangle) | the ROSbot XL sessions with Xsens DOT IMUs |
-//! | `auv` | `auv-t01` .. `auv-t13` | T1-T13 | the Snapir AUV missions |
+//! | `rosbot` | `rosbot-circle`, `rosbot-rect` | R1-R3 (circle; IMUs `dot-a`, `dot-b`, `dot-c`), R4-R6 (rectangle) | the ROSbot XL sessions with Xsens DOT IMUs: one run seen by three IMUs (the paper protocol) |
+//! | `rosbot-reruns` | as `rosbot` for R1, R4; `rosbot-circle-run2`, `-run3`, `rosbot-rect-run2`, `-run3` for the others | R1-R6 | the same sessions if R2/R3 and R5/R6 were separate runs of the nominal path |
+//! | `auv` | `auv-t01` .. `auv-t13` | T1-T13 | the Snapir AUV missions: varied shapes, speeds through the water from the paper's path lengths, water current and speed variation drawn per run |
+//! | `auv-template` | `auv-template-t01` .. `-t13` | T1-T13 | missions that all fly one survey pattern from one launch point (the structure a map from time to position needs) |
 //!
 //! Small scenarios for tests and examples: `static` (at rest, full Earth model, 60 s) and
 //! `snake` (MoRPI-like weave, flat model, 60 s). [`names`] lists every built-in scenario and
@@ -16,6 +18,7 @@
 //! `auv` modules and `examples/ins_calibration.rs`, which prints the INS PRMSE per trajectory.
 
 mod auv;
+mod auv_template;
 mod rosbot;
 mod small;
 
@@ -31,6 +34,15 @@ pub struct DatasetTrajectory {
     pub scenario: String,
     /// IMU name within the scenario.
     pub imu: String,
+}
+
+/// The platform a dataset records: it decides the mechanization and the error plane.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Platform {
+    /// A ground robot: planar motion, horizontal errors, 2D INS.
+    Robot,
+    /// An AUV: 3D motion, 3D errors, 3D INS on the full Earth model.
+    Auv,
 }
 
 /// A train/test split of a dataset (trajectory names).
@@ -49,6 +61,8 @@ pub struct Split {
 pub struct Dataset {
     /// Name.
     pub name: String,
+    /// The platform.
+    pub platform: Platform,
     /// What it stands in for.
     pub description: String,
     /// The trajectories.
@@ -69,12 +83,13 @@ pub fn names() -> Vec<String> {
     let mut v = vec!["static".to_string(), "snake".to_string()];
     v.extend(rosbot::scenario_names().iter().map(|s| s.to_string()));
     v.extend(auv::scenario_names());
+    v.extend(auv_template::scenario_names());
     v
 }
 
 /// Names of the built-in datasets.
 pub fn dataset_names() -> Vec<&'static str> {
-    vec!["rosbot", "auv"]
+    vec!["rosbot", "rosbot-reruns", "auv", "auv-template"]
 }
 
 /// The spec of built-in scenario `name`.
@@ -89,6 +104,9 @@ pub fn scenario_spec(name: &str) -> Result<ScenarioSpec> {
         return Ok(s);
     }
     if let Some(s) = auv::spec(name)? {
+        return Ok(s);
+    }
+    if let Some(s) = auv_template::spec(name)? {
         return Ok(s);
     }
     Err(Error::UnknownName {
@@ -107,14 +125,16 @@ pub fn scenario(name: &str) -> Result<Scenario> {
     Scenario::from_spec(&spec, &format!("<built-in {name}>"))
 }
 
-/// The built-in dataset `name` (`rosbot` or `auv`).
+/// The built-in dataset `name` (one of [`dataset_names`]).
 ///
 /// # Errors
 /// [`Error::UnknownName`] listing the available datasets.
 pub fn dataset(name: &str) -> Result<Dataset> {
     match name {
         "rosbot" => Ok(rosbot::dataset()),
+        "rosbot-reruns" => Ok(rosbot::reruns_dataset()),
         "auv" => Ok(auv::dataset()),
+        "auv-template" => Ok(auv_template::dataset()),
         _ => Err(Error::UnknownName {
             kind: "dataset".into(),
             name: name.into(),

@@ -37,7 +37,7 @@
 //! 0.13 m/s moves the solution by centimetres per second of drift); the horizontal
 //! accelerometer biases (0.23-0.28 mg magnitude) set the level.
 
-use super::{table, DatasetTrajectory, Split};
+use super::{table, DatasetTrajectory, Platform, Split};
 use crate::scenario::{EarthModelKind, GroundTruthSpec, ImuSpec, OriginSpec, ScenarioSpec};
 use crate::trajectory::{CircleSpec, Direction, RectangleSpec, TrajectorySpec};
 use crate::Result;
@@ -71,8 +71,24 @@ const BIASES: [DotImu; 3] = [
     ),
 ];
 
-pub(super) fn scenario_names() -> [&'static str; 2] {
-    ["rosbot-circle", "rosbot-rect"]
+/// One re-run of a session (`rosbot-reruns`): scenario name, seed, speed factor, size factor
+/// (radius, or both sides), rest before the start \[s\].
+type Rerun = (&'static str, u64, f64, f64, f64);
+
+/// The re-runs of `rosbot-reruns`: the nominal path driven again, with the few-per-cent
+/// differences a re-run has (the speed controller's set point, where the path was marked out,
+/// when the recording started).
+const RERUNS: [Rerun; 4] = [
+    ("rosbot-circle-run2", 103, 1.03, 0.98, 2.8),
+    ("rosbot-circle-run3", 104, 0.98, 1.03, 1.4),
+    ("rosbot-rect-run2", 105, 1.02, 1.02, 1.5),
+    ("rosbot-rect-run3", 106, 0.97, 0.98, 2.6),
+];
+
+pub(super) fn scenario_names() -> Vec<&'static str> {
+    let mut v = vec!["rosbot-circle", "rosbot-rect"];
+    v.extend(RERUNS.iter().map(|r| r.0));
+    v
 }
 
 fn imus() -> Result<Vec<ImuSpec>> {
@@ -111,6 +127,8 @@ fn base(
         earth_model: EarthModelKind::Flat,
         origin: OriginSpec::default(),
         trajectory,
+        current: None,
+        speed_variation: None,
         ground_truth: GroundTruthSpec {
             rate_hz: 5.0,
             position_noise_m: [0.02, 0.02, 0.03],
@@ -158,7 +176,39 @@ pub(super) fn spec(name: &str) -> Result<Option<ScenarioSpec>> {
                 ramp_s: 3.0,
             }),
         )?,
-        _ => return Ok(None),
+        _ => {
+            let Some(&(_, seed, speed, size, rest)) = RERUNS.iter().find(|r| r.0 == name) else {
+                return Ok(None);
+            };
+            let session = if name.starts_with("rosbot-circle") {
+                "rosbot-circle"
+            } else {
+                "rosbot-rect"
+            };
+            let Some(mut spec) = spec(session)? else {
+                return Ok(None);
+            };
+            match &mut spec.trajectory {
+                TrajectorySpec::Circle(c) => {
+                    c.speed_mps *= speed;
+                    c.radius_m *= size;
+                    c.start_still_s = rest;
+                }
+                TrajectorySpec::Rectangle(r) => {
+                    r.speed_mps *= speed;
+                    r.length_m *= size;
+                    r.width_m *= size;
+                    r.start_still_s = rest;
+                }
+                _ => {}
+            }
+            spec.name = name.into();
+            spec.seed = seed;
+            spec.description = format!(
+                "re-run of {session}: speed x {speed}, size x {size}, {rest} s rest before the start"
+            );
+            spec
+        }
     }))
 }
 
@@ -171,6 +221,7 @@ pub(super) fn dataset() -> super::Dataset {
     let names = |v: &[&str]| v.iter().map(|s| s.to_string()).collect();
     super::Dataset {
         name: "rosbot".into(),
+        platform: Platform::Robot,
         description: "ROSbot XL with three Xsens DOT IMUs: circular (R1-R3) and rectangular (R4-R6) sessions; train on one IMU (R1, R4), test on the other two".into(),
         trajectories: vec![
             t("R1", "rosbot-circle", "dot-a"),
@@ -186,4 +237,26 @@ pub(super) fn dataset() -> super::Dataset {
             test: names(&["R2", "R3", "R5", "R6"]),
         }],
     }
+}
+
+/// `rosbot-reruns`: R1 and R4 as in `rosbot`; R2, R3 (circle) and R5, R6 (rectangle) are
+/// separate runs of the nominal path (table [`RERUNS`]), each recorded by the IMU that records
+/// it in `rosbot`. A map from time to position learned on R1 then meets a path a few per cent
+/// off in speed and size and a second or so off in time, as the paper's circle results (PRMSE
+/// about 5 m with FDE 0.1-0.3 m) suggest its sessions were.
+pub(super) fn reruns_dataset() -> super::Dataset {
+    let mut ds = dataset();
+    ds.name = "rosbot-reruns".into();
+    ds.description = "ROSbot XL: R1 and R4 as in rosbot; R2, R3, R5, R6 separate runs of the nominal circle and rectangle (speed and size within 3 %, other start time); split as rosbot".into();
+    for (t, scenario) in ds.trajectories.iter_mut().zip([
+        "rosbot-circle",
+        "rosbot-circle-run2",
+        "rosbot-circle-run3",
+        "rosbot-rect",
+        "rosbot-rect-run2",
+        "rosbot-rect-run3",
+    ]) {
+        t.scenario = scenario.into();
+    }
+    ds
 }

@@ -22,6 +22,8 @@ pub(super) fn spec(name: &str) -> Result<Option<ScenarioSpec>> {
             imu_rate_hz: Some(100.0),
             earth_model: EarthModelKind::Full,
             origin: OriginSpec::default(),
+            current: None,
+            speed_variation: None,
             trajectory: TrajectorySpec::Static(StaticSpec {
                 duration_s: 60.0,
                 position_m: [0.0; 3],
@@ -48,6 +50,8 @@ pub(super) fn spec(name: &str) -> Result<Option<ScenarioSpec>> {
             imu_rate_hz: Some(120.0),
             earth_model: EarthModelKind::Flat,
             origin: OriginSpec::default(),
+            current: None,
+            speed_variation: None,
             trajectory: TrajectorySpec::Snake(SnakeSpec {
                 period_s: 3.5,
                 amplitude_deg: 35.0,

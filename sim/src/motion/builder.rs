@@ -1,6 +1,7 @@
 //! Building a [`Motion`] phase by phase.
 
 use super::{Motion, Phase, Weave};
+use crate::environment::Environment;
 use nalgebra::Vector3;
 
 /// Targets of a smooth transition; `None` keeps a channel at its current value.
@@ -139,6 +140,7 @@ impl MotionBuilder {
             weaves: self.weaves,
             start_position_n: self.start,
             breakpoints,
+            environment: Environment::default(),
         }
     }
 }

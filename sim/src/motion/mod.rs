@@ -8,16 +8,21 @@
 //! oscillation with a smooth envelope (snake-like motion). Past the last phase every channel
 //! holds its final value (a final turn rate keeps turning).
 //!
-//! The vehicle flies along its path: velocity `v^n = s [cos th cos psi, cos th sin psi, -sin th]`
-//! (no side slip, no angle of attack), attitude C_b^n = ZYX(phi, theta, psi). [`BodyMotion`]
-//! holds the resulting velocity, acceleration, attitude, body rate relative to NED and its
-//! derivative, all analytic.
+//! The vehicle flies along its path through the medium: velocity through it
+//! `s [cos th cos psi, cos th sin psi, -sin th]` (no side slip, no angle of attack), attitude
+//! C_b^n = ZYX(phi, theta, psi). An optional [`Environment`] (drawn per run, see
+//! [`crate::environment`]) multiplies the speed channel by its speed variation and adds its
+//! water current c^n(t): `v^n = s k (1 + e) u + c^n`. The current changes the velocity over
+//! ground, not the attitude, so a vehicle holding its heading across a current crabs.
+//! [`BodyMotion`] holds the resulting velocity, acceleration, attitude, body rate relative to
+//! NED and its derivative, all analytic.
 
 mod builder;
 pub mod smoothstep;
 
 pub use builder::{MotionBuilder, Targets};
 
+use crate::environment::Environment;
 use nalgebra::{Matrix3, Vector3};
 
 /// One phase: every channel moves from `.0` to `.1` along the smoothstep over `duration`.
@@ -228,6 +233,7 @@ pub struct Motion {
     weaves: Vec<Weave>,
     start_position_n: Vector3<f64>,
     breakpoints: Vec<f64>,
+    environment: Environment,
 }
 
 impl Motion {
@@ -251,6 +257,18 @@ impl Motion {
     /// above may jump there); quadrature intervals are split at these times.
     pub fn breakpoints(&self) -> &[f64] {
         &self.breakpoints
+    }
+
+    /// The environment this motion is flown in (still water by default).
+    pub fn environment(&self) -> &Environment {
+        &self.environment
+    }
+
+    /// This motion flown in `environment` (replacing any earlier one). The environment's
+    /// processes are smooth everywhere, so the breakpoints do not change.
+    pub fn with_environment(mut self, environment: Environment) -> Self {
+        self.environment = environment;
+        self
     }
 
     /// This motion with a heading weave added (see [`Weave`]).
@@ -357,12 +375,27 @@ impl Motion {
             st.heading_dot += h1;
             st.heading_ddot += h2;
         }
+        if let Some(sv) = &self.environment.speed {
+            // (s m)' = s' m + s m', (s m)'' = s'' m + 2 s' m' + s m''
+            let [m0, m1, m2] = sv.eval(t);
+            let (s0, s1, s2) = (st.speed, st.speed_dot, st.speed_ddot);
+            st.speed = s0 * m0;
+            st.speed_dot = s1 * m0 + s0 * m1;
+            st.speed_ddot = s2 * m0 + 2.0 * s1 * m1 + s0 * m2;
+        }
         st
     }
 
-    /// The body motion at `t` (see [`Self::state`] for `hint`).
+    /// The body motion at `t` (see [`Self::state`] for `hint`), the current included.
     pub fn body_motion(&self, t: f64, hint: &mut usize) -> BodyMotion {
-        self.state(t, hint).body_motion()
+        let mut bm = self.state(t, hint).body_motion();
+        if let Some(c) = &self.environment.current {
+            let [c0, c1, c2] = c.eval(t);
+            bm.v_n += c0;
+            bm.a_n += c1;
+            bm.j_n += c2;
+        }
+        bm
     }
 }
 

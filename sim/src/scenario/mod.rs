@@ -10,6 +10,7 @@ mod spec;
 pub use spec::{EarthModelKind, GroundTruthSpec, ImuSpec, OriginSpec, ScenarioSpec};
 
 use crate::earth_model::EarthModel;
+use crate::environment::EnvironmentSpec;
 use crate::errors::{ImuErrorModel, ImuErrorSpec};
 use crate::ideal::Mounting;
 use crate::motion::Motion;
@@ -65,6 +66,7 @@ pub struct Scenario {
     earth: EarthModel,
     origin: Geodetic,
     motion: Motion,
+    environment: EnvironmentSpec,
     ground_truth: GroundTruthConfig,
     imus: Vec<ImuConfig>,
 }
@@ -111,6 +113,11 @@ impl Scenario {
             in_range("origin.height_m", spec.origin.height_m, -12_000.0, 50_000.0)?,
         );
         let motion = spec.trajectory.build("trajectory")?;
+        let environment = EnvironmentSpec {
+            current: spec.current.clone(),
+            speed_variation: spec.speed_variation.clone(),
+        }
+        .check()?;
         if spec.imus.is_empty() {
             return Err(invalid("imus", "[]", "at least one [[imus]] entry"));
         }
@@ -242,6 +249,8 @@ impl Scenario {
         let resolved = ScenarioSpec {
             duration_s: Some(duration_s),
             imu_rate_hz: Some(imu_rate_hz),
+            current: environment.current.clone(),
+            speed_variation: environment.speed_variation.clone(),
             imus: resolved_imus,
             ..spec.clone()
         };
@@ -253,6 +262,7 @@ impl Scenario {
             earth,
             origin,
             motion,
+            environment,
             ground_truth,
             imus,
         })
@@ -336,9 +346,25 @@ impl Scenario {
     pub fn origin(&self) -> Geodetic {
         self.origin
     }
-    /// The motion.
+    /// The commanded motion through the medium, before the environment (current, speed
+    /// variation) of a run is drawn; [`Self::motion_of_run`] is what a run flies.
     pub fn motion(&self) -> &Motion {
         &self.motion
+    }
+    /// The environment's distributions.
+    pub fn environment(&self) -> &EnvironmentSpec {
+        &self.environment
+    }
+    /// The motion Monte Carlo run `run` flies: the commanded motion in the environment drawn
+    /// from the streams `(seed, run, 0, Term::Current | Term::SpeedVariation)`. Without an
+    /// environment it is [`Self::motion`].
+    pub fn motion_of_run(&self, run: u64) -> Motion {
+        if self.environment.is_empty() {
+            return self.motion.clone();
+        }
+        self.motion
+            .clone()
+            .with_environment(self.environment.draw(self.seed(), run))
     }
     /// Ground-truth settings.
     pub fn ground_truth(&self) -> &GroundTruthConfig {

@@ -18,6 +18,12 @@
 //! speed_mps = 1.0
 //! duration_s = 60.0
 //!
+//! [current]                  # optional: water current drawn per run (sim::environment)
+//! speed_mps = [0.0, 0.3]
+//!
+//! [speed_variation]          # optional: per-run speed factor and fluctuation
+//! run_sigma = 0.03
+//!
 //! [ground_truth]
 //! rate_hz = 1.0
 //! position_noise_m = [0.02, 0.02, 0.05]
@@ -34,6 +40,7 @@
 //! turn_on_bias_fixed_deg_per_h = [5.0, -3.0, 8.0]
 //! ```
 
+use crate::environment::{CurrentSpec, SpeedVariationSpec};
 use crate::trajectory::TrajectorySpec;
 use serde::{Deserialize, Serialize};
 
@@ -163,8 +170,14 @@ pub struct ScenarioSpec {
     /// Local origin.
     #[serde(default)]
     pub origin: OriginSpec,
-    /// Trajectory.
+    /// Trajectory: the commanded motion through the medium (water, or still air and ground).
     pub trajectory: TrajectorySpec,
+    /// Water current, drawn per run (`sim::environment::current`); absent: still water.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub current: Option<CurrentSpec>,
+    /// Speed variety, drawn per run (`sim::environment::speed`); absent: the commanded speeds.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_variation: Option<SpeedVariationSpec>,
     /// Sparse ground truth.
     #[serde(default)]
     pub ground_truth: GroundTruthSpec,

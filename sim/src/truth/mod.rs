@@ -397,7 +397,7 @@ mod tests {
     #[test]
     fn sequential_ned_is_the_conversion_of_the_geodetic_truth() {
         let s = crate::datasets::scenario("auv-t10").expect("built-in");
-        let truth = crate::simulate::truth_of(&s);
+        let truth = crate::simulate::truth_of(&s, 0);
         let run = truth
             .generate(100.0, 12_000, &[], ImuStreams::Rates)
             .expect("valid rate");
