@@ -41,9 +41,16 @@ pub enum Command {
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
     /// Scenario TOML file or built-in scenario name (see --list).
-    #[arg(long, required_unless_present = "list")]
+    #[arg(long, required_unless_present_any = ["list", "dataset"], conflicts_with = "dataset")]
     pub scenario: Option<String>,
-    /// Override the scenario's master seed.
+    /// Built-in dataset to write whole (see --list): one folder per trajectory, named as in
+    /// the report's tables, and `dataset.toml` (splits, IMUs, rates, seed); exactly the data
+    /// `reproduce --seed N` uses.
+    #[arg(long)]
+    pub dataset: Option<String>,
+    /// With --scenario: override the scenario's master seed (run 0 is written). With
+    /// --dataset: the seed of `reproduce` (the Monte Carlo run index of every scenario, each
+    /// keeping its own master seed; default 1, as `reproduce`).
     #[arg(long)]
     pub seed: Option<u64>,
     /// Output directory: new, empty, or an earlier `simulate` output (with --force).
@@ -205,7 +212,7 @@ pub enum Part {
     Crossval,
     /// Ablation on AUV Set-1.
     Ablation,
-    /// Paper protocol vs unseen-path protocol.
+    /// Paper protocol vs unseen-path protocol, and the dataset variants.
     Protocols,
 }
 

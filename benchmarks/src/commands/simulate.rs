@@ -1,4 +1,5 @@
-//! `pidr-bench simulate`: one scenario into truth, IMU and GT files.
+//! `pidr-bench simulate`: one scenario into truth, IMU and GT files, or a whole built-in
+//! dataset into one such folder per trajectory plus `dataset.toml`.
 
 use crate::cli::SimulateArgs;
 use crate::output::{OutputDir, Reuse, MANIFEST_FILE};
@@ -50,8 +51,11 @@ pub fn run(args: SimulateArgs) -> Result<()> {
         print!("{}", listing());
         return Ok(());
     }
+    if let (Some(name), Some(out)) = (args.dataset.as_deref(), args.out.as_deref()) {
+        return write_dataset(name, args.seed.unwrap_or(1), out, args.force, args.ideal);
+    }
     let (Some(name), Some(out)) = (args.scenario.as_deref(), args.out.as_deref()) else {
-        anyhow::bail!("--scenario and --out are required (or use --list)");
+        anyhow::bail!("--scenario (or --dataset) and --out are required (or use --list)");
     };
     let mut scenario = load_scenario(name)?;
     if let Some(seed) = args.seed {
@@ -86,3 +90,152 @@ pub fn run(args: SimulateArgs) -> Result<()> {
     );
     Ok(())
 }
+
+/// The `dataset.toml` of a written dataset.
+#[derive(Debug, serde::Serialize)]
+struct DatasetFile {
+    /// Dataset name.
+    name: String,
+    /// `robot` or `auv`.
+    platform: &'static str,
+    /// What it stands in for.
+    description: String,
+    /// The `reproduce` seed: the Monte Carlo run index of every scenario.
+    seed: u64,
+    /// One entry per trajectory.
+    trajectories: Vec<TrajectoryEntry>,
+    /// Train/test splits (trajectory names); the first is the primary split.
+    splits: Vec<SplitEntry>,
+}
+
+#[derive(Debug, serde::Serialize)]
+struct TrajectoryEntry {
+    name: String,
+    /// Folder of the run (truth.csv, gt.csv, the IMU's files, scenario.toml, manifest.json).
+    dir: String,
+    scenario: String,
+    scenario_seed: u64,
+    /// IMU name and its rate-sample file (relative to the dataset folder).
+    imu: String,
+    imu_file: String,
+    /// Lever arm from the body reference point, body axes \[m\].
+    lever_arm_m: [f64; 3],
+    /// Mounting rotation roll, pitch, yaw of the IMU axes on the body \[deg\].
+    mounting_deg: [f64; 3],
+    imu_rate_hz: f64,
+    gt_rate_hz: f64,
+    duration_s: f64,
+    earth_model: &'static str,
+}
+
+#[derive(Debug, serde::Serialize)]
+struct SplitEntry {
+    name: String,
+    train: Vec<String>,
+    test: Vec<String>,
+}
+
+/// A folder name for trajectory `name` (letters, digits, `-`, `_`, `.`; others become `_`).
+fn folder_of(name: &str) -> String {
+    name.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || "-_.".contains(c) {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
+/// Writes built-in dataset `name`, Monte Carlo run `seed` of every scenario (the data
+/// `reproduce --seed seed` uses), into `out`.
+///
+/// # Errors
+/// An unknown dataset (the message lists them), an output directory that is not ours, a
+/// simulation or I/O failure; nothing partial is left on failure.
+fn write_dataset(name: &str, seed: u64, out: &Path, force: bool, ideal: bool) -> Result<()> {
+    let ds = sim::datasets::dataset(name)?;
+    let dir = OutputDir::claim(out, "simulate", Reuse::Replace { force }, &[])?;
+    let staging = dir.staging()?.to_path_buf();
+    let mut entries = Vec::new();
+    let mut cache: std::collections::BTreeMap<String, (Scenario, sim::SimulationOutput)> =
+        Default::default();
+    for t in &ds.trajectories {
+        if !cache.contains_key(&t.scenario) {
+            let scenario = sim::datasets::scenario(&t.scenario)?;
+            let output = sim::simulate(&scenario, seed)
+                .with_context(|| format!("simulating scenario {} (run {seed})", t.scenario))?;
+            cache.insert(t.scenario.clone(), (scenario, output));
+        }
+        let (scenario, output) = &cache[&t.scenario];
+        let index = scenario
+            .imu_index(&t.imu)
+            .with_context(|| format!("scenario {} has no IMU {}", t.scenario, t.imu))?;
+        let mut one = output.clone();
+        one.imus = vec![output.imus[index].clone()];
+        let folder = folder_of(&t.name);
+        sim::io::write_run(&staging.join(&folder), &one, scenario, ideal)
+            .with_context(|| format!("writing trajectory {} into {}", t.name, out.display()))?;
+        let cfg = &scenario.imus()[index];
+        let spec = &scenario.resolved_spec().imus[index];
+        entries.push(TrajectoryEntry {
+            name: t.name.clone(),
+            dir: folder.clone(),
+            scenario: t.scenario.clone(),
+            scenario_seed: scenario.seed(),
+            imu: t.imu.clone(),
+            imu_file: format!("{folder}/imu-{}.csv", cfg.name),
+            lever_arm_m: spec.lever_arm_m,
+            mounting_deg: spec.mounting_deg,
+            imu_rate_hz: scenario.imu_rate_hz(),
+            gt_rate_hz: scenario.ground_truth().rate_hz,
+            duration_s: scenario.duration_s(),
+            earth_model: if scenario.earth_model().is_full() {
+                "full"
+            } else {
+                "flat"
+            },
+        });
+    }
+    let file = DatasetFile {
+        name: ds.name.clone(),
+        platform: match ds.platform {
+            sim::datasets::Platform::Robot => "robot",
+            sim::datasets::Platform::Auv => "auv",
+        },
+        description: ds.description.clone(),
+        seed,
+        trajectories: entries,
+        splits: ds
+            .splits
+            .iter()
+            .map(|s| SplitEntry {
+                name: s.name.clone(),
+                train: s.train.clone(),
+                test: s.test.clone(),
+            })
+            .collect(),
+    };
+    let text = format!(
+        "# Built-in dataset {} written by `pidr-bench simulate --dataset {} --seed {seed}`.\n{}",
+        ds.name,
+        ds.name,
+        toml::to_string(&file).context("serialising dataset.toml")?
+    );
+    crate::atomic::write_file(&staging.join(DATASET_FILE), text.as_bytes())?;
+    let mut details = serde_json::Map::new();
+    details.insert("dataset".into(), ds.name.clone().into());
+    details.insert("seed".into(), seed.into());
+    dir.commit(details)?;
+    eprintln!(
+        "wrote dataset {} (seed {seed}, {} trajectories) into {}",
+        ds.name,
+        ds.trajectories.len(),
+        out.display()
+    );
+    Ok(())
+}
+
+/// The dataset description file of a written dataset.
+pub const DATASET_FILE: &str = "dataset.toml";

@@ -1,8 +1,11 @@
 //! `pidr-bench sweep` and `pidr-bench merge`: Monte Carlo sweeps of the study's experiments
 //! over a parameter grid, on top of the generic engine in [`crate::sweep`].
 //!
+//! Bases: every built-in dataset (`rosbot`, `rosbot-reruns`, `auv`, `auv-template`).
 //! Grid parameters (all optional): `error_scale` (every IMU error magnitude times this, the
-//! IMU grade), `noise_scale` (white-noise densities only), `gt_rate_hz`, `collocation_points`,
+//! IMU grade), `noise_scale` (white-noise densities only), `current_mps` (the water current's
+//! magnitude fixed to this value; its direction and slow variation drawn per run as the
+//! dataset does, a current added with the defaults where the dataset has none), `gt_rate_hz`, `collocation_points`,
 //! `lambda_data`, `lambda_phys`, `train_size` (first k training trajectories of the primary
 //! split), `max_epochs`, `inputs` (what the networks see: `all`, `time_only`, `no_time`, the
 //! ablation's controls). Methods: `ins` (2D INS on the robot, 3D INS on the AUV), `morpi-a`,
@@ -41,8 +44,9 @@ pub const METHODS: [&str; 9] = [
 
 /// The parameter schema of study sweeps.
 pub fn schema() -> SweepSchema {
-    SweepSchema::new(&["rosbot", "auv"], &METHODS)
+    SweepSchema::new(&sim::datasets::dataset_names(), &METHODS)
         .with_param("error_scale", ParamKind::float(0.0, 100.0))
+        .with_param("current_mps", ParamKind::float(0.0, 5.0))
         .with_param("noise_scale", ParamKind::float(0.0, 100.0))
         .with_param("gt_rate_hz", ParamKind::float(0.01, 120.0))
         .with_param("collocation_points", ParamKind::int(0, 100_000))
@@ -109,6 +113,11 @@ fn modified_scenario(name: &str, run: &RunPoint) -> Result<sim::Scenario> {
     let mut spec = scenario.resolved_spec().clone();
     if let Some(rate) = run.f64_param("gt_rate_hz")? {
         spec.ground_truth.rate_hz = rate;
+    }
+    if let Some(c) = run.f64_param("current_mps")? {
+        // the magnitude fixed, the direction and slow variation as the dataset draws them
+        let current = spec.current.get_or_insert_with(Default::default);
+        current.speed_mps = [c, c];
     }
     if let Some(s) = run.f64_param("noise_scale")? {
         for imu in &mut spec.imus {
@@ -193,10 +202,9 @@ pub fn run_point(base: &str, profile: &Profile, run: &RunPoint) -> Result<Vec<Re
     for m in &run.methods {
         let (evals, failed): (Vec<Evaluation>, usize) = match m.as_str() {
             "ins" => {
-                let method = if base == "rosbot" {
-                    Method::Ins2d
-                } else {
-                    Method::Ins3d
+                let method = match sim::datasets::dataset(base)?.platform {
+                    sim::datasets::Platform::Robot => Method::Ins2d,
+                    sim::datasets::Platform::Auv => Method::Ins3d,
                 };
                 let evals = test
                     .iter()

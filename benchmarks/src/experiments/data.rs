@@ -54,12 +54,12 @@ impl TrajectoryRecord {
     }
 }
 
-/// The error plane the paper uses for a dataset.
+/// The error plane the paper uses for a dataset's platform: horizontal for the robot, 3D for
+/// the AUV (a name that is not a built-in dataset is taken as an AUV one).
 pub fn plane_of(dataset: &str) -> ErrorPlane {
-    if dataset == "rosbot" {
-        ErrorPlane::Horizontal
-    } else {
-        ErrorPlane::Spatial
+    match sim::datasets::dataset(dataset).map(|d| d.platform) {
+        Ok(sim::datasets::Platform::Robot) => ErrorPlane::Horizontal,
+        _ => ErrorPlane::Spatial,
     }
 }
 

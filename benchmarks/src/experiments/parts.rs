@@ -175,16 +175,26 @@ fn split_records(
     Ok((s.name, train, test))
 }
 
-/// One main table: the primary split of `dataset`, every method.
+/// The title of a part on `dataset`, naming the dataset when it is not the default one.
+fn titled(title: &str, dataset: &str, default: &str) -> String {
+    if dataset == default {
+        title.to_string()
+    } else {
+        format!("{title}, on the {dataset} dataset")
+    }
+}
+
+/// One main table (part `part_name`): the primary split of `dataset`, every method.
 fn main_part(
     study: &mut Study,
+    part_name: &str,
     dataset: &str,
     title: &str,
     ins: (Method, &str),
     with_ekf_nhc: bool,
 ) -> Result<PartResults> {
     let start = Instant::now();
-    let mut part = new_part(dataset, title, dataset);
+    let mut part = new_part(part_name, title, dataset);
     let (name, train, test) = split_records(study, dataset, 0)?;
     add_tracks(&mut part, &test);
     let g = evaluate_split(
@@ -207,8 +217,10 @@ fn main_part(
 /// # Errors
 /// Simulation or training failures.
 pub fn rosbot(study: &mut Study) -> Result<PartResults> {
-    let title = "Mobile robot (ROSbot stand-in), paper protocol";
-    main_part(study, "rosbot", title, (Method::Ins2d, names::INS_2D), true)
+    let ds = study.profile.datasets.robot.clone();
+    let title = titled("Mobile robot (ROSbot stand-in), paper protocol", &ds, "rosbot");
+    let ins = (Method::Ins2d, names::INS_2D);
+    main_part(study, "rosbot", &ds, &title, ins, true)
 }
 
 /// The AUV Set-1 table: train T1-T3, T5-T8; test T10, T11, T13.
@@ -216,8 +228,10 @@ pub fn rosbot(study: &mut Study) -> Result<PartResults> {
 /// # Errors
 /// Simulation or training failures.
 pub fn auv(study: &mut Study) -> Result<PartResults> {
-    let title = "AUV (Snapir stand-in), Set-1";
-    main_part(study, "auv", title, (Method::Ins3d, names::INS_3D), false)
+    let ds = study.profile.datasets.auv.clone();
+    let title = titled("AUV (Snapir stand-in), Set-1", &ds, "auv");
+    let ins = (Method::Ins3d, names::INS_3D);
+    main_part(study, "auv", &ds, &title, ins, false)
 }
 
 /// Cross-validation Sets 1-3 on the AUV: PiDR and PiDR-EKF.
@@ -226,13 +240,15 @@ pub fn auv(study: &mut Study) -> Result<PartResults> {
 /// Simulation or training failures.
 pub fn crossval(study: &mut Study) -> Result<PartResults> {
     let start = Instant::now();
-    let mut part = new_part("crossval", "AUV cross-validation, Sets 1-3", "auv");
-    let n = sim::datasets::dataset("auv")?.splits.len();
+    let ds = study.profile.datasets.auv.clone();
+    let title = titled("AUV cross-validation, Sets 1-3", &ds, "auv");
+    let mut part = new_part("crossval", &title, &ds);
+    let n = sim::datasets::dataset(&ds)?.splits.len();
     for split in 0..n.min(3) {
-        let (name, train, test) = split_records(study, "auv", split)?;
+        let (name, train, test) = split_records(study, &ds, split)?;
         add_tracks(&mut part, &test);
         let label = format!(
-            "PiDR auv [{}]",
+            "PiDR {ds} [{}]",
             train
                 .iter()
                 .map(|r| r.name.as_str())
@@ -288,13 +304,15 @@ pub fn variant_label(v: Variant) -> &'static str {
 /// Simulation or training failures.
 pub fn ablation(study: &mut Study) -> Result<PartResults> {
     let start = Instant::now();
-    let mut part = new_part("ablation", "Ablation on AUV Set-1 (no EKF)", "auv");
-    let (_, train, test) = split_records(study, "auv", 0)?;
+    let ds = study.profile.datasets.auv.clone();
+    let title = titled("Ablation on AUV Set-1 (no EKF)", &ds, "auv");
+    let mut part = new_part("ablation", &title, &ds);
+    let (_, train, test) = split_records(study, &ds, 0)?;
     for v in Variant::ALL {
         let cfg = study.profile.pidr_variant(v)?;
         let label = if v == Variant::Pidr {
             format!(
-                "PiDR auv [{}]",
+                "PiDR {ds} [{}]",
                 train
                     .iter()
                     .map(|r| r.name.as_str())
@@ -302,7 +320,7 @@ pub fn ablation(study: &mut Study) -> Result<PartResults> {
                     .join(",")
             )
         } else {
-            format!("PiDR {} auv", v.name())
+            format!("PiDR {} {ds}", v.name())
         };
         let (model, rec) = study.train(&label, ModelKind::Pidr, &cfg, &train)?;
         part.trainings.push(rec);
@@ -388,7 +406,13 @@ fn same_motion_auv_records(
     Ok(out)
 }
 
-/// Every method under the paper protocol and under the unseen-path protocol, side by side.
+/// The protocols column of the robot's `rosbot-reruns` dataset.
+pub const RERUNS_GROUP: &str = "robot: separate runs of the nominal paths (rosbot-reruns)";
+/// The protocols column of the `auv-template` dataset.
+pub const TEMPLATE_GROUP: &str = "AUV: one survey pattern flown 13 times (auv-template)";
+
+/// Every method under the paper protocol, under the unseen-path protocol and on the dataset
+/// variants (`rosbot-reruns`, `auv-template`), side by side.
 ///
 /// # Errors
 /// Simulation or training failures.
@@ -396,13 +420,28 @@ pub fn protocols(study: &mut Study) -> Result<PartResults> {
     let start = Instant::now();
     let mut part = new_part(
         "protocols",
-        "Paper protocol vs unseen-path protocol",
-        "rosbot, auv",
+        "Protocols and dataset variants",
+        "rosbot, rosbot-reruns, auv, auv-template",
     );
     let (_, rtrain, rtest) = split_records(study, "rosbot", 0)?;
     let unseen = unseen_robot_records(study.seed)?;
     let (_, atrain, atest) = split_records(study, "auv", 0)?;
     let same = same_motion_auv_records(study, &atrain)?;
+    // the dataset variants: trajectory names carry the variant, so tracks and figures of the
+    // same name in another column stay apart
+    let tagged = |recs: Vec<TrajectoryRecord>, tag: &str| -> Vec<TrajectoryRecord> {
+        recs.into_iter()
+            .map(|mut r| {
+                r.name = format!("{} ({tag})", r.name);
+                r
+            })
+            .collect()
+    };
+    let (_, rr_train, rr_test) = split_records(study, "rosbot-reruns", 0)?;
+    // (training names stay: R1 and R4 are the rosbot sessions, and their trainings are reused)
+    let rr_test = tagged(rr_test, "re-run");
+    let (_, tp_train, tp_test) = split_records(study, "auv-template", 0)?;
+    let tp_test = tagged(tp_test, "template");
     let ins_2d = (Method::Ins2d, names::INS_2D);
     let ins_3d = (Method::Ins3d, names::INS_3D);
     let groups = [
@@ -411,6 +450,14 @@ pub fn protocols(study: &mut Study) -> Result<PartResults> {
             "robot: paper protocol (same motion, other IMU)",
             &rtrain,
             &rtest,
+            ins_2d,
+            true,
+        ),
+        (
+            "rosbot-reruns",
+            RERUNS_GROUP,
+            &rr_train,
+            &rr_test,
             ins_2d,
             true,
         ),
@@ -435,6 +482,14 @@ pub fn protocols(study: &mut Study) -> Result<PartResults> {
             "AUV: paper split (unseen missions)",
             &atrain,
             &atest,
+            ins_3d,
+            false,
+        ),
+        (
+            "auv-template",
+            TEMPLATE_GROUP,
+            &tp_train,
+            &tp_test,
             ins_3d,
             false,
         ),

@@ -28,6 +28,56 @@ pub struct ProfileSpec {
     /// PiDR-EKF configuration.
     #[serde(default)]
     pub pidr_ekf: toml::Table,
+    /// Which dataset variant each platform's parts use.
+    #[serde(default)]
+    pub datasets: DatasetsSpec,
+}
+
+/// The `[datasets]` section: the built-in dataset behind the robot parts and the AUV parts
+/// (main tables, cross-validation, ablation, and the protocols' paper-protocol columns).
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DatasetsSpec {
+    /// Robot dataset (`rosbot` or `rosbot-reruns`; default `rosbot`).
+    pub robot: Option<String>,
+    /// AUV dataset (`auv` or `auv-template`; default `auv`).
+    pub auv: Option<String>,
+}
+
+/// The validated `[datasets]` section.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Datasets {
+    /// Robot dataset.
+    pub robot: String,
+    /// AUV dataset.
+    pub auv: String,
+}
+
+impl DatasetsSpec {
+    /// Checks that each name is a built-in dataset of the right platform.
+    ///
+    /// # Errors
+    /// An unknown name or one of the other platform, naming the field and the allowed values.
+    pub fn check(&self) -> Result<Datasets> {
+        let pick = |field: &str, v: &Option<String>, default: &str, platform| -> Result<String> {
+            let name = v.clone().unwrap_or_else(|| default.to_string());
+            let allowed: Vec<&str> = sim::datasets::dataset_names()
+                .into_iter()
+                .filter(|n| sim::datasets::dataset(n).is_ok_and(|d| d.platform == platform))
+                .collect();
+            if !allowed.contains(&name.as_str()) {
+                anyhow::bail!(
+                    "datasets.{field} = '{name}': allowed values are {}",
+                    allowed.join(", ")
+                );
+            }
+            Ok(name)
+        };
+        Ok(Datasets {
+            robot: pick("robot", &self.robot, "rosbot", sim::datasets::Platform::Robot)?,
+            auv: pick("auv", &self.auv, "auv", sim::datasets::Platform::Auv)?,
+        })
+    }
 }
 
 /// A validated profile.
@@ -45,6 +95,8 @@ pub struct Profile {
     pub baselines: baselines::BaselinesConfig,
     /// PiDR-EKF configuration as TOML text (validated where it is used).
     pub pidr_ekf: String,
+    /// The dataset variant of each platform.
+    pub datasets: Datasets,
     /// The profile file's text (hashed into the manifest).
     pub text: String,
 }
@@ -97,6 +149,10 @@ impl Profile {
             morpi_pinn,
             baselines,
             pidr_ekf: toml::to_string(&spec.pidr_ekf)?,
+            datasets: spec
+                .datasets
+                .check()
+                .with_context(|| format!("{origin}: section [datasets]"))?,
             text: text.to_string(),
         })
     }

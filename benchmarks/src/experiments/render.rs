@@ -175,7 +175,7 @@ pub fn main_table(title: &str, group: &Group, paper: &MainTable) -> Table {
 
 fn part_figures(mut s: Section, part: &PartResults, group: &Group, dir_prefix: &str) -> Section {
     // the protocols part mixes platforms: its groups say which one they are
-    let platform = if part.dataset == "rosbot" || group.name.starts_with("robot") {
+    let platform = if part.dataset.starts_with("rosbot") || group.name.starts_with("robot") {
         "rosbot"
     } else {
         "auv"
@@ -540,7 +540,8 @@ fn protocols_table(part: &PartResults) -> Table {
     }
     t.push_row(row);
     t.with_note(format!("A cell marked{BELOW_FLOOR} does not beat the best floor of its column (stay-at-start, train-mean, motion-prior; see the main tables' notes); 'failed: ...' is a run in which the method could not work, with the reason in the notes."))
-        .with_note("Paper protocol on the robot: test trajectories are the training motions recorded by other IMUs. Unseen path: other radius, speed, direction, start heading and timing.")
+        .with_note("Paper protocol on the robot: test trajectories are the training motions recorded by other IMUs. Separate runs (rosbot-reruns): R2, R3, R5, R6 are other runs of the nominal circle and rectangle (speed and size within 3 %, another start time). Unseen path: other radius, speed, direction, start heading and timing.")
+        .with_note("AUV: the missions fly through a water current drawn per run (0-0.3 m/s, any direction) at speeds through the water drawn around each mission's nominal speed. Template (auv-template): all 13 missions fly one survey pattern from one launch point with small variations (heading within 2 deg, 2-6 s launch timing, 0-0.05 m/s current), the structure under which a map from time to position can work.")
         .with_note("Transductive: PiDR trained with the test trajectories' IMU streams as extra collocation points (the paper's 'collocation points from all trajectories', read literally; no test GT). Aided: PiDR trained with the test trajectories and their GT, the upper bound of recall. Both show what the paper's numbers would need of the protocol; the floors are fitted on the training runs alone.")
         .with_note("A network mapping (t, f, w) to absolute position can carry position only through t: under the unseen-path protocol it has no information about where the vehicle is. EKF-NHC uses motion constraints (information the paper's methods do not use) and is the classical aided baseline.")
 }
@@ -612,7 +613,12 @@ fn verdict_table(results: &StudyResults) -> Table {
             "protocols" => part
                 .groups
                 .iter()
-                .filter(|g| g.name == "robot: unseen path" || g.name.contains("re-recorded"))
+                .filter(|g| {
+                    g.name == "robot: unseen path"
+                        || g.name.contains("re-recorded")
+                        || g.name == super::parts::RERUNS_GROUP
+                        || g.name == super::parts::TEMPLATE_GROUP
+                })
                 .collect(),
             _ => Vec::new(),
         };

@@ -66,7 +66,8 @@ impl Study {
     }
 
     /// Trains (or reuses) a network of `kind` with `config` on `training`; the cache key is
-    /// the label, the training names and the configuration.
+    /// the kind, each training trajectory's name, scenario, IMU and GT count, and the
+    /// configuration.
     ///
     /// # Errors
     /// Training failures (NaN loss, bad data), naming the label.
@@ -80,7 +81,11 @@ impl Study {
         let mut config = config.clone();
         config.training.seed = self.seed;
         let config_text = config.to_toml_string()?;
-        let names: Vec<&str> = training.iter().map(|r| r.name.as_str()).collect();
+        // the data's identity: a trajectory name (T1) is not unique across dataset variants
+        let names: Vec<String> = training
+            .iter()
+            .map(|r| format!("{}@{}/{}#{}", r.name, r.scenario, r.imu_name, r.gt.len()))
+            .collect();
         let key = {
             let mut h = Sha256::new();
             h.update(format!("{kind:?}|{}|{config_text}", names.join(",")));
