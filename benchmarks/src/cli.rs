@@ -181,7 +181,9 @@ pub struct TrainArgs {
     /// The method.
     #[arg(long, value_enum)]
     pub method: TrainMethod,
-    /// Built-in dataset name (rosbot, auv) or a directory written by `simulate`.
+    /// Built-in dataset name (rosbot, rosbot-reruns, auv, auv-template), a dataset folder
+    /// written by `simulate --dataset` (with `dataset.toml`; --train names trajectories), or a
+    /// run folder written by `simulate --scenario` (--train names IMUs).
     #[arg(long)]
     pub dataset: String,
     /// Comma-separated training trajectories (default: the paper's split).

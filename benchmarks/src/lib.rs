@@ -6,6 +6,7 @@
 pub mod atomic;
 pub mod cli;
 pub mod commands;
+pub mod dataset_dir;
 pub mod errors;
 pub mod experiments;
 pub mod export;

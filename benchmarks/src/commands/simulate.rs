@@ -91,50 +91,6 @@ pub fn run(args: SimulateArgs) -> Result<()> {
     Ok(())
 }
 
-/// The `dataset.toml` of a written dataset.
-#[derive(Debug, serde::Serialize)]
-struct DatasetFile {
-    /// Dataset name.
-    name: String,
-    /// `robot` or `auv`.
-    platform: &'static str,
-    /// What it stands in for.
-    description: String,
-    /// The `reproduce` seed: the Monte Carlo run index of every scenario.
-    seed: u64,
-    /// One entry per trajectory.
-    trajectories: Vec<TrajectoryEntry>,
-    /// Train/test splits (trajectory names); the first is the primary split.
-    splits: Vec<SplitEntry>,
-}
-
-#[derive(Debug, serde::Serialize)]
-struct TrajectoryEntry {
-    name: String,
-    /// Folder of the run (truth.csv, gt.csv, the IMU's files, scenario.toml, manifest.json).
-    dir: String,
-    scenario: String,
-    scenario_seed: u64,
-    /// IMU name and its rate-sample file (relative to the dataset folder).
-    imu: String,
-    imu_file: String,
-    /// Lever arm from the body reference point, body axes \[m\].
-    lever_arm_m: [f64; 3],
-    /// Mounting rotation roll, pitch, yaw of the IMU axes on the body \[deg\].
-    mounting_deg: [f64; 3],
-    imu_rate_hz: f64,
-    gt_rate_hz: f64,
-    duration_s: f64,
-    earth_model: &'static str,
-}
-
-#[derive(Debug, serde::Serialize)]
-struct SplitEntry {
-    name: String,
-    train: Vec<String>,
-    test: Vec<String>,
-}
-
 /// A folder name for trajectory `name` (letters, digits, `-`, `_`, `.`; others become `_`).
 fn folder_of(name: &str) -> String {
     name.chars()
@@ -179,7 +135,7 @@ fn write_dataset(name: &str, seed: u64, out: &Path, force: bool, ideal: bool) ->
             .with_context(|| format!("writing trajectory {} into {}", t.name, out.display()))?;
         let cfg = &scenario.imus()[index];
         let spec = &scenario.resolved_spec().imus[index];
-        entries.push(TrajectoryEntry {
+        entries.push(crate::dataset_dir::TrajectoryEntry {
             name: t.name.clone(),
             dir: folder.clone(),
             scenario: t.scenario.clone(),
@@ -195,22 +151,24 @@ fn write_dataset(name: &str, seed: u64, out: &Path, force: bool, ideal: bool) ->
                 "full"
             } else {
                 "flat"
-            },
+            }
+            .into(),
         });
     }
-    let file = DatasetFile {
+    let file = crate::dataset_dir::DatasetFile {
         name: ds.name.clone(),
         platform: match ds.platform {
             sim::datasets::Platform::Robot => "robot",
             sim::datasets::Platform::Auv => "auv",
-        },
+        }
+        .into(),
         description: ds.description.clone(),
         seed,
         trajectories: entries,
         splits: ds
             .splits
             .iter()
-            .map(|s| SplitEntry {
+            .map(|s| crate::dataset_dir::SplitEntry {
                 name: s.name.clone(),
                 train: s.train.clone(),
                 test: s.test.clone(),
@@ -223,7 +181,10 @@ fn write_dataset(name: &str, seed: u64, out: &Path, force: bool, ideal: bool) ->
         ds.name,
         toml::to_string(&file).context("serialising dataset.toml")?
     );
-    crate::atomic::write_file(&staging.join(DATASET_FILE), text.as_bytes())?;
+    crate::atomic::write_file(
+        &staging.join(crate::dataset_dir::DATASET_FILE),
+        text.as_bytes(),
+    )?;
     let mut details = serde_json::Map::new();
     details.insert("dataset".into(), ds.name.clone().into());
     details.insert("seed".into(), seed.into());
@@ -236,6 +197,3 @@ fn write_dataset(name: &str, seed: u64, out: &Path, force: bool, ideal: bool) ->
     );
     Ok(())
 }
-
-/// The dataset description file of a written dataset.
-pub const DATASET_FILE: &str = "dataset.toml";

@@ -82,6 +82,43 @@ fn from_dir(dir: &Path, train: &[String]) -> Result<Vec<TrajectoryData>> {
         .collect()
 }
 
+/// Training trajectories of a dataset folder (`dataset.toml`, as `simulate --dataset` writes
+/// it): `--train` names trajectories, default the primary split's training set.
+fn from_dataset_dir(dir: &Path, train: &[String]) -> Result<Vec<TrajectoryData>> {
+    let file = crate::dataset_dir::DatasetFile::read(dir)?;
+    let names = if train.is_empty() {
+        file.splits
+            .first()
+            .map(|s| s.train.clone())
+            .with_context(|| {
+                format!(
+                    "{}: no split; name the trajectories with --train",
+                    dir.display()
+                )
+            })?
+    } else {
+        train.to_vec()
+    };
+    names
+        .iter()
+        .map(|n| {
+            let t = file.trajectory(n).with_context(|| {
+                format!(
+                    "{}: no trajectory {n}; available: {}",
+                    dir.join(crate::dataset_dir::DATASET_FILE).display(),
+                    file.names().join(", ")
+                )
+            })?;
+            let gt_path = dir.join(&t.dir).join("gt.csv");
+            let gt = sim::io::read_poses(&gt_path)
+                .with_context(|| format!("reading {}", gt_path.display()))?;
+            let p = dir.join(&t.imu_file);
+            let imu = sim::io::read_imu(&p).with_context(|| format!("reading {}", p.display()))?;
+            Ok(TrajectoryData::new(n.clone(), imu, gt)?)
+        })
+        .collect()
+}
+
 /// Runs `train`.
 ///
 /// # Errors
@@ -108,7 +145,9 @@ pub fn run(args: TrainArgs) -> Result<()> {
         Reuse::Replace { force: args.force },
         &inputs,
     )?;
-    let data = if path.is_dir() {
+    let data = if path.join(crate::dataset_dir::DATASET_FILE).is_file() {
+        from_dataset_dir(path, &args.train)?
+    } else if path.is_dir() {
         from_dir(path, &args.train)?
     } else {
         built_in(&args.dataset, &args.train, args.seed)?

@@ -218,7 +218,11 @@ fn main_part(
 /// Simulation or training failures.
 pub fn rosbot(study: &mut Study) -> Result<PartResults> {
     let ds = study.profile.datasets.robot.clone();
-    let title = titled("Mobile robot (ROSbot stand-in), paper protocol", &ds, "rosbot");
+    let title = titled(
+        "Mobile robot (ROSbot stand-in), paper protocol",
+        &ds,
+        "rosbot",
+    );
     let ins = (Method::Ins2d, names::INS_2D);
     main_part(study, "rosbot", &ds, &title, ins, true)
 }

@@ -74,7 +74,12 @@ impl DatasetsSpec {
             Ok(name)
         };
         Ok(Datasets {
-            robot: pick("robot", &self.robot, "rosbot", sim::datasets::Platform::Robot)?,
+            robot: pick(
+                "robot",
+                &self.robot,
+                "rosbot",
+                sim::datasets::Platform::Robot,
+            )?,
             auv: pick("auv", &self.auv, "auv", sim::datasets::Platform::Auv)?,
         })
     }
@@ -179,6 +184,33 @@ mod tests {
         for p in ["quick", "paper"] {
             let prof = Profile::load(p).unwrap();
             assert_eq!(prof.name, p);
+        }
+    }
+
+    #[test]
+    fn datasets_default_to_the_paper_stand_ins_and_reject_the_other_platform() {
+        let p = Profile::load("quick").unwrap();
+        assert_eq!(
+            (p.datasets.robot.as_str(), p.datasets.auv.as_str()),
+            ("rosbot", "auv")
+        );
+        let ok = Profile::parse(
+            "name='x'\ndescription='y'\n[datasets]\nauv = 'auv-template'\nrobot = 'rosbot-reruns'\n",
+            "t.toml",
+        )
+        .unwrap();
+        assert_eq!(ok.datasets.auv, "auv-template");
+        for (text, allowed) in [
+            ("auv = 'rosbot'", "auv, auv-template"),
+            ("robot = 'robot'", "rosbot, rosbot-reruns"),
+        ] {
+            let e = Profile::parse(
+                &format!("name='x'\ndescription='y'\n[datasets]\n{text}\n"),
+                "t.toml",
+            )
+            .unwrap_err();
+            let msg = format!("{e:#}");
+            assert!(msg.contains("[datasets]") && msg.contains(allowed), "{msg}");
         }
     }
 

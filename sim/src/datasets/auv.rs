@@ -4,7 +4,9 @@
 //! | choice | value | why |
 //! |---|---|---|
 //! | duration | 396 s (6.6 min) | paper: missions of 6.6 min |
-//! | speeds | training missions (T1-T3, T5-T8) 0.72 m/s, test missions (T10, T11, T13) 0.83 m/s, the others 0.78 m/s, with speed changes inside some missions | paper: training 2000 m in 7 missions (286 m each), test 983 m in 3 (328 m each) |
+//! | speeds through the water | per mission (table below), from 0.64 to 0.90 m/s; training missions average 0.72 m/s, test missions 0.82 m/s; some missions change speed per leg | paper: training 2000 m in 7 missions (286 m each), test 983 m in 3 (328 m each); mixing slow and fast missions in both splits keeps these totals without one speed per split |
+//! | speed variation | per run: a factor on every commanded speed, 1 + 0.03 z (z standard normal, truncated at 3), and a 1 % fluctuation (30 s correlation) | `sim::environment::speed` defaults: the same command gives speeds a few per cent apart from dive to dive (assumed) |
+//! | water current | per run: magnitude uniform on [0, 0.3] m/s, direction uniform, 2 cm/s slow variation per horizontal axis (10 min correlation, nothing faster than 60 s), no vertical current | `sim::environment::current` defaults: coastal currents of 0.1-0.5 m/s are common off Israel; the vehicle holds heading and speed through the water and crabs |
 //! | shapes | racetrack, square, zigzag, lawnmower, triangle, L, Z, yo-yo, pentagon; T11 dives from 5 m to 40 m | paper: missions vary in shape, depth and speed; MoRPI degrades on T11 "when the AUV starts diving into deep water" |
 //! | turns, dives | radius 15 m; dives and climbs at up to 10-15 deg pitch with 5 s pitch ramps | typical of a mid-size AUV (assumed) |
 //! | IMU rate, GT rate | 100 Hz, 1 Hz | paper Table dataset_summary |
@@ -25,9 +27,28 @@
 //! 800 m with runs spread from 170 m to 1500 m, which would make the INS baseline mostly luck.
 //! The in-run floors are therefore set to high-end tactical MEMS values (assumed) and the
 //! deterministic turn-on biases carry the error: accelerometer [0.4, -0.3, 0.5] mg, gyro
-//! [2.4, -2.1, 2.5] deg/h (x, y, z), the same for every mission as for one vehicle. Result:
-//! mean 3D INS PRMSE 494 m over T1-T13, 491 m over the test missions T10, T11, T13 (paper:
-//! 528 m).
+//! [2.4, -2.1, 2.5] deg/h (x, y, z), the same for every mission as for one vehicle.
+//!
+//! With the currents and the speed variation (runs 0-2, `examples/ins_calibration.rs 3`): mean
+//! 3D INS PRMSE 566 m over the training missions, 511 m over the test missions T10, T11, T13
+//! (paper: 528 m); in still water at the old one-speed-per-split layout the same runs gave 568 m
+//! and 508 m. The INS error is set by the turn-on biases and the GT initialisation, not by the
+//! motion, so the biases did not move (0 %). Single runs spread widely (T10: 332-600 m), from
+//! the GT initialisation error.
+//!
+//! Speeds through the water and leg layout: the legs were laid out for 0.72 m/s (training),
+//! 0.83 m/s (test) and 0.78 m/s (others); each mission's leg lengths and leg speeds are scaled
+//! by its nominal speed over its layout speed, so the pattern still fills the 6.6 min.
+//!
+//! | mission | T1 | T2 | T3 | T4 | T5 | T6 | T7 | T8 | T9 | T10 | T11 | T12 | T13 |
+//! |---|---|---|---|---|---|---|---|---|---|---|---|---|---|
+//! | nominal speed [m/s] | 0.64 | 0.80 | 0.68 | 0.74 | 0.76 | 0.66 | 0.82 | 0.68 | 0.86 | 0.76 | 0.90 | 0.78 | 0.80 |
+//!
+//! Path lengths (`examples/dataset_facts.rs auv --runs 6`, Set-1): through the water training
+//! 1967-2018 m, test 964-1005 m (paper: 2000 m, 983 m); over ground the current adds or removes
+//! a few per cent (training 1953-2127 m, test 976-1055 m). The paper does not say whether its
+//! lengths are over ground or through the water; the tests hold the through-water totals to
+//! 5 %.
 
 use super::{table, DatasetTrajectory, Platform, Split};
 use crate::environment::{CurrentSpec, SpeedVariationSpec};

@@ -37,6 +37,22 @@
 //! 0.13 m/s moves the solution by centimetres per second of drift); the horizontal
 //! accelerometer biases (0.23-0.28 mg magnitude) set the level.
 
+//!
+//! `rosbot-reruns` keeps R1 and R4 and makes R2, R3, R5 and R6 separate runs of the nominal
+//! paths, as if the robot had been driven again for each IMU:
+//!
+//! | trajectory | scenario | seed | speed | radius or sides | rest before the start |
+//! |---|---|---|---|---|---|
+//! | R2 | `rosbot-circle-run2` | 103 | x 1.03 | x 0.98 | 2.8 s |
+//! | R3 | `rosbot-circle-run3` | 104 | x 0.98 | x 1.03 | 1.4 s |
+//! | R5 | `rosbot-rect-run2` | 105 | x 1.02 | x 1.02 | 1.5 s |
+//! | R6 | `rosbot-rect-run3` | 106 | x 0.97 | x 0.98 | 2.6 s |
+//!
+//! (a speed controller's set point and a path marked out on the floor repeat to a few per
+//! cent; a recording's start is not synchronised with the motion: assumed). The plain 2D INS
+//! on these (runs 0-2): test mean 7.3 m PRMSE (8.3 m on `rosbot`, the IMUs' biases meeting a
+//! slightly different motion).
+
 use super::{table, DatasetTrajectory, Platform, Split};
 use crate::scenario::{EarthModelKind, GroundTruthSpec, ImuSpec, OriginSpec, ScenarioSpec};
 use crate::trajectory::{CircleSpec, Direction, RectangleSpec, TrajectorySpec};

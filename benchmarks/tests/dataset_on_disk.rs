@@ -1,0 +1,115 @@
+//! A built-in dataset written to disk (`simulate --dataset`) is the data the study simulates:
+//! one run folder per trajectory with that trajectory's IMU, a `dataset.toml` naming splits,
+//! IMUs and rates, and the GT and IMU samples of the study's records; `train` reads the folder.
+
+use benchmarks::dataset_dir::DatasetFile;
+use std::process::Command;
+
+fn run(args: &[&str]) -> (bool, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_pidr-bench"))
+        .args(args)
+        .output()
+        .expect("runs the binary");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn a_written_dataset_holds_the_studys_records_and_trains() {
+    let root = tempfile::tempdir().unwrap();
+    let out = root.path().join("reruns");
+    let out_s = out.display().to_string();
+    let (ok, err) = run(&[
+        "simulate",
+        "--dataset",
+        "rosbot-reruns",
+        "--seed",
+        "2",
+        "--out",
+        &out_s,
+    ]);
+    assert!(ok, "{err}");
+    let file = DatasetFile::read(&out).unwrap();
+    assert_eq!(
+        (file.name.as_str(), file.platform.as_str(), file.seed),
+        ("rosbot-reruns", "robot", 2)
+    );
+    assert_eq!(file.names(), ["R1", "R2", "R3", "R4", "R5", "R6"]);
+    assert_eq!(file.splits[0].train, ["R1", "R4"]);
+    let records = benchmarks::experiments::data::load_dataset("rosbot-reruns", 2).unwrap();
+    for t in &file.trajectories {
+        let dir = out.join(&t.dir);
+        let imus: Vec<String> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| n.starts_with("imu-"))
+            .collect();
+        assert_eq!(imus.len(), 2, "{}: {imus:?}", t.name);
+        let rec = &records[&t.name];
+        assert_eq!(
+            (t.scenario.as_str(), t.imu.as_str()),
+            (rec.scenario.as_str(), rec.imu_name.as_str())
+        );
+        let gt = sim::io::read_poses(&dir.join("gt.csv")).unwrap();
+        let imu = sim::io::read_imu(&out.join(&t.imu_file)).unwrap();
+        assert_eq!((gt.len(), imu.len()), (rec.gt.len(), rec.imu.len()));
+        for (a, b) in gt.iter().zip(&rec.gt) {
+            assert!((a.p_n - b.p_n).norm() < 1e-9 && (a.t - b.t).abs() < 1e-12);
+        }
+        for (a, b) in imu.iter().zip(&rec.imu).step_by(101) {
+            assert!((a.f_b - b.f_b).norm() < 1e-9 && (a.w_b - b.w_b).norm() < 1e-12);
+        }
+    }
+    // a second write is refused; a typo names the datasets
+    let (ok, err) = run(&["simulate", "--dataset", "rosbot-reruns", "--out", &out_s]);
+    assert!(!ok && err.contains("--force"), "{err}");
+    let (ok, err) = run(&[
+        "simulate",
+        "--dataset",
+        "rosbot-rerun",
+        "--out",
+        &format!("{out_s}-2"),
+    ]);
+    assert!(!ok && err.contains("rosbot-reruns, auv"), "{err}");
+    assert!(!root.path().join("reruns-2").exists());
+    // train reads the folder: the primary split's training set, or --train names
+    let cfg = root.path().join("tiny.toml");
+    std::fs::write(
+        &cfg,
+        "[training]\nmax_epochs = 1\n[network]\nhidden_width = 8\n",
+    )
+    .unwrap();
+    let model = root.path().join("model").display().to_string();
+    let cfg_s = cfg.display().to_string();
+    let (ok, err) = run(&[
+        "train",
+        "--method",
+        "pidr",
+        "--dataset",
+        &out_s,
+        "--config",
+        &cfg_s,
+        "--out",
+        &model,
+    ]);
+    assert!(ok, "{err}");
+    let (ok, err) = run(&[
+        "train",
+        "--method",
+        "pidr",
+        "--dataset",
+        &out_s,
+        "--train",
+        "R9",
+        "--config",
+        &cfg_s,
+        "--out",
+        &format!("{model}-2"),
+    ]);
+    assert!(
+        !ok && err.contains("no trajectory R9") && err.contains("R1, R2"),
+        "{err}"
+    );
+}
