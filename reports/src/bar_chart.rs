@@ -3,24 +3,24 @@
 
 use std::ops::Range;
 
-use plotters::chart::ChartBuilder;
-use plotters::coord::combinators::IntoLogRange;
-use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::coord::Shift;
-use plotters::element::{EmptyElement, Rectangle, Text};
+use plotters::element::Text;
 use plotters::prelude::{DrawingArea, DrawingBackend};
 use plotters::style::text_anchor::{HPos, Pos, VPos};
-use plotters::style::{Color, RGBColor};
+use plotters::style::RGBColor;
 use serde::{Deserialize, Serialize};
 
+use crate::axis::{self, Margins, MeshText, Ticks};
 use crate::error::{Error, Result};
-use crate::figure::{check, impl_render_methods, LegendPosition, Size};
+use crate::figure::{check, impl_render_methods, LegendPosition, Series, Size};
+use crate::frame::{Axis, Frame, PxRect};
 use crate::legend::{self, Entry, Glyph};
+use crate::line_chart::{linear_axis, log_axis, ticks_for};
+use crate::marks::{Group, Marks};
+use crate::paint::{bar_rect, draw_bar, looks, Coverage};
 use crate::render::{de, Draw, DrawResult};
-use crate::style::{method_color, Rgb};
-use crate::theme::{
-    checked_linear, checked_log, fmt_log_tick, fmt_tick, fmt_value, log_range, Theme,
-};
+use crate::style::{method_color, paper_tint, Rgb};
+use crate::theme::{fmt_value, Theme};
 
 /// One bar per category for a named group (e.g. a method, or "paper").
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -31,6 +31,10 @@ pub struct BarGroup {
     pub values: Vec<Option<f64>>,
     /// Explicit colour instead of the per-method palette.
     pub color: Option<Rgb>,
+    /// The paper's value per category, drawn beside ours in a lighter tint
+    /// of the group's colour (empty: no paper bars).
+    #[serde(default)]
+    pub paper: Vec<Option<f64>>,
 }
 
 impl BarGroup {
@@ -40,7 +44,17 @@ impl BarGroup {
             name: name.into(),
             values,
             color: None,
+            paper: Vec::new(),
         }
+    }
+
+    /// Adds the paper's values (one per category, `None` where the paper
+    /// has none): each is drawn right of ours in a lighter tint of this
+    /// group's colour, and the chart gets one legend entry "paper". The
+    /// slot stays reserved where a value is missing, so bars never shift.
+    pub fn with_paper(mut self, paper: Vec<Option<f64>>) -> Self {
+        self.paper = paper;
+        self
     }
 
     /// Overrides the palette colour.
@@ -56,6 +70,10 @@ impl BarGroup {
 }
 
 /// A grouped bar chart.
+///
+/// A group named `"<name> (paper)"` that follows a group `<name>` without
+/// paper values of its own is taken as that group's paper values (as if
+/// given with [`BarGroup::with_paper`]; its own colour is not used).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BarChart {
     /// Title drawn above the plot.
@@ -128,111 +146,25 @@ impl BarChart {
     fn present_values(&self) -> impl Iterator<Item = f64> + '_ {
         self.groups
             .iter()
-            .flat_map(|g| g.values.iter().flatten().copied())
+            .flat_map(|g| g.values.iter().chain(&g.paper).flatten().copied())
     }
 
-    fn plot<DB, Y>(&self, root: &DrawingArea<DB, Shift>, y: Y, base: f64) -> DrawResult
-    where
-        DB: DrawingBackend,
-        Y: AsRangedCoord<Value = f64>,
-        Y::CoordDescType: ValueFormatter<f64>,
-    {
-        let theme = Theme::for_dims(root.dim_in_pixel());
-        let area = theme.titled(root, &self.title)?;
-        let entries: Vec<Entry> = self
-            .groups
-            .iter()
-            .map(|g| Entry {
-                label: g.name.clone(),
-                glyph: Glyph::Swatch(g.resolved_color().into()),
-            })
-            .collect();
-        let (strip, area) = legend::split(&theme, &area, self.legend, &entries)?;
-        let ncat = self.categories.len();
-        let mut chart = ChartBuilder::on(&area)
-            .margin(theme.px(18.0))
-            .x_label_area_size(theme.px(if self.x_label.is_some() { 64.0 } else { 40.0 }))
-            .y_label_area_size(theme.px(76.0))
-            .build_cartesian_2d(0.0..ncat as f64, y)
-            .map_err(de)?;
-        let log = self.log_y;
-        let fmt = |v: &f64| if log { fmt_log_tick(*v) } else { fmt_tick(*v) };
-        let mut mesh = chart.configure_mesh();
-        theme.style_mesh(&mut mesh);
-        mesh.disable_x_mesh()
-            .x_labels(0)
-            .y_desc(self.y_label.as_str())
-            .y_label_formatter(&fmt)
-            .y_labels(8);
-        if let Some(x) = &self.x_label {
-            mesh.x_desc(x.as_str());
-        }
-        mesh.draw().map_err(de)?;
-
-        // Category names centred under each cluster, in the label area.
-        let cat_font = theme.font(16.0).pos(Pos::new(HPos::Center, VPos::Top));
-        chart
-            .draw_series(self.categories.iter().enumerate().map(|(i, c)| {
-                EmptyElement::at((i as f64 + 0.5, base))
-                    + Text::new(c.clone(), (0, theme.px(8.0) as i32), cat_font.clone())
-            }))
-            .map_err(de)?;
-        let ngroups = self.groups.len().max(1);
-        let cluster = 0.8;
-        let width = cluster / ngroups as f64;
-        let plot_px = chart.plotting_area().dim_in_pixel().0 as f64;
-        let bar_px = plot_px / ncat as f64 * width;
-        let value_font = theme.font(13.0).pos(Pos::new(HPos::Center, VPos::Bottom));
-        let longest = self
-            .present_values()
-            .map(|v| fmt_value(v).len())
-            .max()
-            .unwrap_or(1);
-        let labels_fit = bar_px >= longest as f64 * 13.0 * 0.62 * theme.px(1.0) as f64;
-
-        for (g, group) in self.groups.iter().enumerate() {
-            let color: RGBColor = group.resolved_color().into();
-            let bars: Vec<(f64, f64, f64)> = group
-                .values
-                .iter()
-                .enumerate()
-                .filter_map(|(i, v)| {
-                    v.map(|v| {
-                        let x0 = i as f64 + (1.0 - cluster) / 2.0 + g as f64 * width;
-                        (x0 + width * 0.06, x0 + width * 0.94, v)
-                    })
-                })
-                .collect();
-            let anno = chart
-                .draw_series(
-                    bars.iter()
-                        .map(|&(x0, x1, v)| Rectangle::new([(x0, base), (x1, v)], color.filled())),
-                )
-                .map_err(de)?;
-            let sw = theme.px(14.0) as i32;
-            anno.label(group.name.as_str()).legend(move |(x, y)| {
-                Rectangle::new(
-                    [(x + 4, y - sw / 2), (x + 4 + sw, y + sw / 2)],
-                    color.filled(),
-                )
+    /// The groups with `"<name> (paper)"` groups folded into `<name>`.
+    fn paired(&self) -> Vec<BarGroup> {
+        let mut out: Vec<BarGroup> = Vec::with_capacity(self.groups.len());
+        for g in &self.groups {
+            let base = g.name.strip_suffix(" (paper)");
+            let owner = base.and_then(|b| {
+                out.iter_mut()
+                    .rev()
+                    .find(|o| o.name == b && o.paper.is_empty())
             });
-            if self.show_values && labels_fit {
-                chart
-                    .draw_series(bars.iter().map(|&(x0, x1, v)| {
-                        EmptyElement::at(((x0 + x1) / 2.0, v))
-                            + Text::new(
-                                fmt_value(v),
-                                (0, -(theme.px(3.0) as i32)),
-                                value_font.clone(),
-                            )
-                    }))
-                    .map_err(de)?;
+            match owner {
+                Some(o) => o.paper = g.values.clone(),
+                None => out.push(g.clone()),
             }
         }
-        if let Some(strip) = strip {
-            legend::draw(&theme, &strip, &entries)?;
-        }
-        theme.draw_legend(&mut chart, self.legend)
+        out
     }
 }
 
@@ -253,6 +185,10 @@ impl Draw for BarChart {
         for g in &self.groups {
             check::len(t, &g.name, "values", self.categories.len(), g.values.len())?;
             check::values(t, &g.name, "values", g.values.iter().flatten(), self.log_y)?;
+            if !g.paper.is_empty() {
+                check::len(t, &g.name, "paper", self.categories.len(), g.paper.len())?;
+                check::values(t, &g.name, "paper", g.paper.iter().flatten(), self.log_y)?;
+            }
         }
         if self.present_values().next().is_none() {
             return Err(Error::NoData {
@@ -266,29 +202,171 @@ impl Draw for BarChart {
         Size::new(1000, 620)
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, marks: &Marks) -> DrawResult {
         let (min, max) = self
             .present_values()
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
                 (a.min(v), b.max(v))
             });
-        if self.log_y {
-            let (lo, hi) = log_range(min, max, 0.05);
-            // Extra head-room for value labels and the legend.
-            let headroom = 10f64.powf(0.15 * (hi.log10() - lo.log10()));
-            let hi = if (hi * headroom / lo).is_finite() {
-                hi * headroom
-            } else {
-                hi
-            };
-            let (lo, hi) = checked_log(lo, hi)?;
-            self.plot(root, (lo..hi).log_scale(), lo)
+        let ya = if self.log_y {
+            log_axis(min, max)?
         } else {
-            let y: Range<f64> = linear_bar_range(min, max);
-            let (lo, hi) = checked_linear(y.start, y.end)?;
-            let base = 0.0_f64.clamp(lo, hi);
-            self.plot(root, lo..hi, base)
+            let y = linear_bar_range(min, max);
+            linear_axis(y.start, y.end)?
+        };
+        let base = if ya.log {
+            ya.lo
+        } else {
+            0.0_f64.clamp(ya.lo, ya.hi)
+        };
+        let ncat = self.categories.len();
+        let xa = Axis {
+            lo: 0.0,
+            hi: ncat as f64,
+            log: false,
+        };
+        let theme = Theme::for_dims(root.dim_in_pixel());
+        let area = theme.titled(root, &self.title)?;
+        let groups = self.paired();
+        let series: Vec<Series> = groups
+            .iter()
+            .map(|g| {
+                let s = Series::new(&g.name, vec![0.0], vec![0.0]);
+                match g.color {
+                    Some(c) => s.with_color(c),
+                    None => s,
+                }
+            })
+            .collect();
+        let colors: Vec<RGBColor> = looks(&series.iter().collect::<Vec<_>>())
+            .iter()
+            .map(|l| l.color)
+            .collect();
+        let has_paper = groups.iter().any(|g| !g.paper.is_empty());
+        let mut entries: Vec<Entry> = groups
+            .iter()
+            .zip(&colors)
+            .map(|(g, &c)| Entry {
+                label: g.name.clone(),
+                glyph: Glyph::Swatch(c),
+            })
+            .collect();
+        if has_paper {
+            entries.push(Entry {
+                label: "paper".to_string(),
+                glyph: Glyph::Swatch(paper_tint(Rgb::new(80, 80, 80)).into()),
+            });
         }
+        let margins = Margins {
+            outer: theme.px(18.0),
+            x_area: theme.px(if self.x_label.is_some() { 64.0 } else { 40.0 }),
+            y_area: theme.px(76.0),
+        };
+        let yt = ticks_for(&ya, area.dim_in_pixel().1, theme.px(60.0));
+        let xt = Ticks::default();
+        // Slots per cluster: one per group, two where it has paper values.
+        let slots: Vec<usize> = groups
+            .iter()
+            .map(|g| 1 + usize::from(!g.paper.is_empty()))
+            .collect();
+        let total = slots.iter().sum::<usize>().max(1);
+        let cluster = 0.8;
+        let width = cluster / total as f64;
+        let bars = |frame: &Frame| -> Vec<(usize, bool, usize, PxRect, f64)> {
+            let mut out = Vec::new();
+            let mut slot = 0;
+            for (gi, g) in groups.iter().enumerate() {
+                for (paper, values) in [(false, &g.values), (true, &g.paper)] {
+                    if paper && g.paper.is_empty() {
+                        continue;
+                    }
+                    for (ci, v) in values.iter().enumerate() {
+                        let Some(v) = *v else { continue };
+                        let x0 = ci as f64 + (1.0 - cluster) / 2.0 + slot as f64 * width;
+                        let (a, b) = ((x0 + width * 0.06, base), (x0 + width * 0.94, v));
+                        if let Some(r) = bar_rect(frame, a, b) {
+                            out.push((gi, paper, ci, r, v));
+                        }
+                    }
+                    slot += 1;
+                }
+            }
+            out
+        };
+        let layout = legend::place(&theme, &area, self.legend, &entries, |a| {
+            let (_, frame) = axis::build(a, margins, (&xa, &ya), (&xt, &yt))?;
+            let mut cover = Coverage::default();
+            for (.., r, _) in bars(&frame) {
+                cover.add_rect(r);
+            }
+            Ok((frame.rect, cover))
+        })?;
+        let (mut chart, frame) = axis::build(&layout.area, margins, (&xa, &ya), (&xt, &yt))?;
+        let text = MeshText {
+            x_desc: self.x_label.as_deref(),
+            y_desc: &self.y_label,
+            x_labels: false,
+        };
+        axis::draw_mesh(&mut chart, root, &theme, &frame, (&xt, &yt), &text)?;
+
+        // Category names centred under each cluster, in the label area.
+        let cat_font = theme.font(16.0).pos(Pos::new(HPos::Center, VPos::Top));
+        let r = frame.rect;
+        for (i, c) in self.categories.iter().enumerate() {
+            if let Some((x, _)) = frame.px((i as f64 + 0.5, ya.lo)) {
+                let at = (x.round() as i32, (r.y1 + f64::from(theme.px(8.0))) as i32);
+                root.draw(&Text::new(c.clone(), at, cat_font.clone()))
+                    .map_err(de)?;
+            }
+        }
+        let bar_px = (r.x1 - r.x0) / ncat as f64 * width;
+        let longest = self
+            .present_values()
+            .map(|v| fmt_value(v).len())
+            .max()
+            .unwrap_or(1);
+        let labels_fit = bar_px >= longest as f64 * 13.0 * 0.62 * f64::from(theme.px(1.0));
+        let all = bars(&frame);
+        let mut cover = Coverage::default();
+        marks.begin(root, Group::Plot, "", &frame.rect)?;
+        for (gi, g) in groups.iter().enumerate() {
+            for paper in [false, true] {
+                let mine: Vec<&(usize, bool, usize, PxRect, f64)> =
+                    all.iter().filter(|b| b.0 == gi && b.1 == paper).collect();
+                if paper && g.paper.is_empty() {
+                    continue;
+                }
+                let color: RGBColor = if paper {
+                    let c = colors[gi];
+                    paper_tint(Rgb::new(c.0, c.1, c.2)).into()
+                } else {
+                    colors[gi]
+                };
+                marks.begin(
+                    root,
+                    if paper { Group::Paper } else { Group::Series },
+                    &g.name,
+                    &frame.rect,
+                )?;
+                for b in &mine {
+                    draw_bar(root, &b.3, color, &mut cover)?;
+                }
+                marks.end(root)?;
+            }
+        }
+        marks.end(root)?;
+        if self.show_values && labels_fit {
+            let value_font = theme.font(13.0).pos(Pos::new(HPos::Center, VPos::Bottom));
+            for (.., b, v) in &all {
+                let at = (
+                    ((b.x0 + b.x1) / 2.0).round() as i32,
+                    b.y0 as i32 - theme.px(3.0) as i32,
+                );
+                root.draw(&Text::new(fmt_value(*v), at, value_font.clone()))
+                    .map_err(de)?;
+            }
+        }
+        legend::draw(&theme, root, &layout, &entries)
     }
 }
 

@@ -84,6 +84,20 @@ pub enum SeriesStyle {
     Markers,
     /// Solid line with a marker at every point (e.g. sparse sweep curves).
     LineMarkers,
+    /// Small points, no line: for methods that output an independent
+    /// position per epoch (PiDR, MoRPI-PINN), whose points must not be
+    /// joined into spikes. Drawn below the line series.
+    Points,
+    /// Small points joined by a thin translucent line, for pointwise
+    /// outputs whose order still matters.
+    PointsLine,
+}
+
+impl SeriesStyle {
+    /// Whether the style draws independent points (no full-weight line).
+    pub fn is_pointwise(self) -> bool {
+        matches!(self, SeriesStyle::Points | SeriesStyle::PointsLine)
+    }
 }
 
 /// One named curve. The colour comes from [`method_color`] of the name
@@ -126,13 +140,21 @@ impl Series {
         self
     }
 
+    /// Marks the series as pointwise (independent outputs per epoch): drawn
+    /// as small points, [`SeriesStyle::Points`].
+    pub fn pointwise(self) -> Self {
+        self.with_style(SeriesStyle::Points)
+    }
+
     /// Overrides the palette colour.
     pub fn with_color(mut self, color: Rgb) -> Self {
         self.color = Some(color);
         self
     }
 
-    /// The colour this series is drawn in.
+    /// The report-wide colour of this series (a figure may pick another
+    /// palette colour when two of its series would look alike; see
+    /// [`crate::figure_colors`]).
     pub fn resolved_color(&self) -> Rgb {
         self.color.unwrap_or_else(|| method_color(&self.name))
     }
@@ -179,13 +201,18 @@ impl Band {
     }
 }
 
-/// Where the legend box goes inside the plotting area.
+/// Where the legend goes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 pub enum LegendPosition {
-    /// Top left corner.
+    /// A corner of the plot where the box covers no drawn data (tried in
+    /// the order upper right, upper left, lower right, lower left), else
+    /// the strip above the plot ([`LegendPosition::Above`]). The default
+    /// of line charts and trajectory plots.
+    #[default]
+    Auto,
+    /// Top left corner (even where it covers data).
     UpperLeft,
     /// Top right corner.
-    #[default]
     UpperRight,
     /// Bottom left corner.
     LowerLeft,

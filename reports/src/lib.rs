@@ -52,14 +52,19 @@
 //! ```
 
 mod atomic;
+mod axis;
 mod bar_chart;
 mod base64;
+mod color;
 mod error;
 mod figure;
 mod font;
+mod frame;
 mod html;
 mod legend;
 mod line_chart;
+mod marks;
+mod paint;
 mod render;
 mod report;
 mod style;
@@ -69,11 +74,15 @@ mod trajectory;
 
 pub use atomic::{write_atomic, write_json};
 pub use bar_chart::{BarChart, BarGroup};
+pub use color::{ciede2000, ciede2000_lab, srgb_to_lab, tint, Lab};
 pub use error::{Error, Result};
 pub use figure::{Band, Figure, Format, LegendPosition, RenderedFiles, Series, SeriesStyle, Size};
 pub use html::escape_html;
 pub use line_chart::LineChart;
 pub use report::{Block, Report, ReportFiles, Section};
-pub use style::{is_truth, method_color, normalize_method_name, Rgb};
+pub use style::{
+    figure_colors, is_truth, method_color, normalize_method_name, paper_tint, Rgb, DASH_CUE_ABOVE,
+    MIN_SERIES_DELTA_E, PALETTE, PAPER_TINT,
+};
 pub use table::{relative_diff_pct, Cell, Table, MISSING};
 pub use trajectory::{TrajectoryPlot, EAST_LABEL, NORTH_LABEL};

@@ -1,22 +1,21 @@
 //! Line charts: curves over a shared x axis with optional confidence bands and
 //! a logarithmic y axis (ATE over time, parameter sweeps, training losses).
 
-use plotters::chart::{ChartBuilder, ChartContext};
-use plotters::coord::combinators::IntoLogRange;
-use plotters::coord::ranged1d::{AsRangedCoord, Ranged, ValueFormatter};
 use plotters::coord::Shift;
-use plotters::element::{Circle, EmptyElement, PathElement, Polygon};
-use plotters::prelude::{Cartesian2d, DashedLineSeries, DrawingArea, DrawingBackend, LineSeries};
-use plotters::style::{Color, RGBColor};
+use plotters::prelude::{DrawingArea, DrawingBackend};
+use plotters::style::RGBColor;
 use serde::{Deserialize, Serialize};
 
+use crate::axis::{self, linear_ticks, log_extent, log_ticks, Margins, MeshText, Ticks};
 use crate::error::{Error, Result};
 use crate::figure::{check, impl_render_methods, Band, LegendPosition, Series, SeriesStyle, Size};
+use crate::frame::{Axis, Frame};
 use crate::legend::{self, Entry, Glyph};
-use crate::render::{de, Draw, DrawResult};
-use crate::theme::{
-    checked_linear, checked_log, fmt_log_tick, fmt_tick, linear_range, log_range, Theme,
-};
+use crate::marks::{Group, Marks};
+use crate::paint::{band_polygon, draw_band, draw_shapes, looks, series_shapes, Coverage};
+use crate::render::{Draw, DrawResult};
+use crate::style::is_truth;
+use crate::theme::{checked_linear, linear_range, Theme};
 
 /// A line chart. Build with [`LineChart::new`] (which requires the axis
 /// labels, units included, e.g. `"time [s]"`) and the `with_*` methods.
@@ -55,7 +54,7 @@ impl LineChart {
             bands: Vec::new(),
             log_y: false,
             log_x: false,
-            legend: LegendPosition::UpperLeft,
+            legend: LegendPosition::Auto,
         }
     }
 
@@ -83,7 +82,7 @@ impl LineChart {
         self
     }
 
-    /// Sets the legend placement.
+    /// Sets the legend placement (default [`LegendPosition::Auto`]).
     pub fn with_legend(mut self, legend: LegendPosition) -> Self {
         self.legend = legend;
         self
@@ -110,72 +109,66 @@ impl LineChart {
         (xs, ys)
     }
 
-    fn plot<DB, X, Y>(&self, root: &DrawingArea<DB, Shift>, x: X, y: Y) -> DrawResult
-    where
-        DB: DrawingBackend,
-        X: AsRangedCoord<Value = f64>,
-        X::CoordDescType: ValueFormatter<f64>,
-        Y: AsRangedCoord<Value = f64>,
-        Y::CoordDescType: ValueFormatter<f64>,
-    {
-        let theme = Theme::for_dims(root.dim_in_pixel());
-        let area = theme.titled(root, &self.title)?;
-        let entries: Vec<Entry> = self
-            .series
-            .iter()
-            .map(|s| Entry {
-                label: s.name.clone(),
-                glyph: Glyph::Line(s.resolved_color().into(), s.style),
-            })
-            .collect();
-        let (strip, area) = legend::split(&theme, &area, self.legend, &entries)?;
-        let mut chart = ChartBuilder::on(&area)
-            .margin(theme.px(18.0))
-            .x_label_area_size(theme.px(58.0))
-            .y_label_area_size(theme.px(76.0))
-            .build_cartesian_2d(x, y)
-            .map_err(de)?;
-        let fmt_x = |v: &f64| tick_label(*v, self.log_x);
-        let fmt_y = |v: &f64| tick_label(*v, self.log_y);
-        let mut mesh = chart.configure_mesh();
-        theme.style_mesh(&mut mesh);
-        mesh.x_desc(self.x_label.as_str())
-            .y_desc(self.y_label.as_str())
-            .x_label_formatter(&fmt_x)
-            .y_label_formatter(&fmt_y)
-            .x_labels(10)
-            .y_labels(8)
-            .draw()
-            .map_err(de)?;
-
-        for band in &self.bands {
-            let color: RGBColor = band.resolved_color().into();
-            let mut pts: Vec<(f64, f64)> = band
-                .x
-                .iter()
-                .copied()
-                .zip(band.upper.iter().copied())
-                .collect();
-            pts.extend(band.x.iter().copied().zip(band.lower.iter().copied()).rev());
-            chart
-                .draw_series(std::iter::once(Polygon::new(pts, color.mix(0.2).filled())))
-                .map_err(de)?;
-        }
-        for s in &self.series {
-            let pts: Vec<(f64, f64)> = s.x.iter().copied().zip(s.y.iter().copied()).collect();
-            draw_runs(
-                &mut chart,
-                &[pts],
+    /// The axes shown: the data extent (5 % padding on a linear y axis,
+    /// room for edge markers on a linear x axis, whole decades on a log
+    /// axis).
+    fn axes(&self) -> std::result::Result<(Axis, Axis), String> {
+        let ((x0, x1), (y0, y1)) = self.extent();
+        let markers = self.series.iter().any(|s| {
+            matches!(
                 s.style,
-                s.resolved_color().into(),
-                &s.name,
-                &theme,
-            )?;
-        }
-        if let Some(strip) = strip {
-            legend::draw(&theme, &strip, &entries)?;
-        }
-        theme.draw_legend(&mut chart, self.legend)
+                SeriesStyle::Markers
+                    | SeriesStyle::LineMarkers
+                    | SeriesStyle::Points
+                    | SeriesStyle::PointsLine
+            )
+        });
+        let x = if self.log_x {
+            log_axis(x0, x1)?
+        } else {
+            let pad = if markers { 0.02 } else { 0.0 };
+            let (lo, hi) = if x1 > x0 {
+                (x0 - (x1 - x0) * pad, x1 + (x1 - x0) * pad)
+            } else {
+                linear_range(x0, x1, 0.0)
+            };
+            linear_axis(lo, hi)?
+        };
+        let y = if self.log_y {
+            log_axis(y0, y1)?
+        } else {
+            let (lo, hi) = linear_range(y0, y1, 0.05);
+            linear_axis(lo, hi)?
+        };
+        Ok((x, y))
+    }
+}
+
+/// A checked linear axis.
+pub(crate) fn linear_axis(lo: f64, hi: f64) -> std::result::Result<Axis, String> {
+    let (lo, hi) = checked_linear(lo, hi)?;
+    Ok(Axis { lo, hi, log: false })
+}
+
+/// A checked log axis over whole decades covering `min..=max`.
+pub(crate) fn log_axis(min: f64, max: f64) -> std::result::Result<Axis, String> {
+    let (lo, hi) = log_extent(min, max);
+    if !(lo.is_normal() && lo > 0.0 && hi.is_finite()) {
+        return Err(format!("log axis range {min:e}..{max:e} cannot be drawn"));
+    }
+    Ok(Axis { lo, hi, log: true })
+}
+
+/// Ticks for an axis drawn over `px` pixels, one label per `per_label` px.
+pub(crate) fn ticks_for(axis: &Axis, px: u32, per_label: u32) -> Ticks {
+    if axis.log {
+        log_ticks(axis.lo, axis.hi)
+    } else {
+        linear_ticks(
+            axis.lo,
+            axis.hi,
+            (px / per_label.max(1)).clamp(2, 12) as usize,
+        )
     }
 }
 
@@ -225,117 +218,107 @@ impl Draw for LineChart {
         Size::new(1000, 620)
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
-        let ((x0, x1), (y0, y1)) = self.extent();
-        // Leave room so edge markers are not cut in half.
-        let markers = self
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, marks: &Marks) -> DrawResult {
+        let theme = Theme::for_dims(root.dim_in_pixel());
+        let area = theme.titled(root, &self.title)?;
+        let (xa, ya) = self.axes()?;
+        let (w, h) = area.dim_in_pixel();
+        let xt = ticks_for(&xa, w, theme.px(100.0));
+        let yt = ticks_for(&ya, h, theme.px(60.0));
+        let series: Vec<&Series> = self.series.iter().collect();
+        let looks = looks(&series);
+        let entries: Vec<Entry> = self
             .series
             .iter()
-            .any(|s| matches!(s.style, SeriesStyle::Markers | SeriesStyle::LineMarkers));
-        let x_pad = if markers { 0.02 } else { 0.0 };
-        let (x0, x1) = if self.log_x {
-            let (lo, hi) = log_range(x0, x1, x_pad);
-            checked_log(lo, hi)?
-        } else if x1 > x0 {
-            checked_linear(x0 - (x1 - x0) * x_pad, x1 + (x1 - x0) * x_pad)?
-        } else {
-            checked_linear(linear_range(x0, x1, 0.0).0, linear_range(x0, x1, 0.0).1)?
+            .zip(&looks)
+            .map(|(s, &look)| Entry {
+                label: s.name.clone(),
+                glyph: Glyph::Line(look),
+            })
+            .collect();
+        let margins = Margins {
+            outer: theme.px(18.0),
+            x_area: theme.px(58.0),
+            y_area: theme.px(76.0),
         };
-        let (y0, y1) = if self.log_y {
-            let (lo, hi) = log_range(y0, y1, 0.05);
-            checked_log(lo, hi)?
-        } else {
-            let (lo, hi) = linear_range(y0, y1, 0.05);
-            checked_linear(lo, hi)?
+        let band_color = |b: &Band| -> RGBColor {
+            match self
+                .series
+                .iter()
+                .position(|s| s.name == b.name && b.color.is_none())
+            {
+                Some(i) => looks[i].color,
+                None => b.resolved_color().into(),
+            }
         };
-        match (self.log_x, self.log_y) {
-            (false, false) => self.plot(root, x0..x1, y0..y1),
-            (false, true) => self.plot(root, x0..x1, (y0..y1).log_scale()),
-            (true, false) => self.plot(root, (x0..x1).log_scale(), y0..y1),
-            (true, true) => self.plot(root, (x0..x1).log_scale(), (y0..y1).log_scale()),
+        let footprint = |frame: &Frame| {
+            let mut cover = Coverage::default();
+            for b in &self.bands {
+                cover.add_outline(band_polygon(frame, (&b.x, &b.lower, &b.upper)));
+            }
+            for (s, look) in self.series.iter().zip(&looks) {
+                let shapes = series_shapes(
+                    frame,
+                    s.x.iter().copied().zip(s.y.iter().copied()),
+                    look,
+                    &theme,
+                );
+                cover.add_shapes(&shapes, look, &theme);
+            }
+            cover
+        };
+        let layout = legend::place(&theme, &area, self.legend, &entries, |a| {
+            let (_, frame) = axis::build(a, margins, (&xa, &ya), (&xt, &yt))?;
+            Ok((frame.rect, footprint(&frame)))
+        })?;
+        let (mut chart, frame) = axis::build(&layout.area, margins, (&xa, &ya), (&xt, &yt))?;
+        let text = MeshText {
+            x_desc: Some(&self.x_label),
+            y_desc: &self.y_label,
+            x_labels: true,
+        };
+        axis::draw_mesh(&mut chart, root, &theme, &frame, (&xt, &yt), &text)?;
+
+        let mut cover = Coverage::default();
+        marks.begin(root, Group::Plot, "", &frame.rect)?;
+        for b in &self.bands {
+            marks.begin(root, Group::Band, &b.name, &frame.rect)?;
+            let poly = band_polygon(&frame, (&b.x, &b.lower, &b.upper));
+            draw_band(root, &poly, band_color(b), &mut cover)?;
+            marks.end(root)?;
         }
+        for i in draw_order(&series) {
+            let (s, look) = (&self.series[i], &looks[i]);
+            marks.begin(root, Group::Series, &s.name, &frame.rect)?;
+            let shapes = series_shapes(
+                &frame,
+                s.x.iter().copied().zip(s.y.iter().copied()),
+                look,
+                &theme,
+            );
+            draw_shapes(root, &shapes, look, &theme, &mut cover)?;
+            marks.end(root)?;
+        }
+        marks.end(root)?;
+        legend::draw(&theme, root, &layout, &entries)
     }
+}
+
+/// Drawing order: pointwise series first (underneath), then lines, the
+/// ground truth last, on top.
+pub(crate) fn draw_order(series: &[&Series]) -> Vec<usize> {
+    let rank = |s: &Series| {
+        if is_truth(&s.name) {
+            2
+        } else if s.style.is_pointwise() {
+            0
+        } else {
+            1
+        }
+    };
+    let mut idx: Vec<usize> = (0..series.len()).collect();
+    idx.sort_by_key(|&i| rank(series[i]));
+    idx
 }
 
 impl_render_methods!(LineChart);
-
-fn tick_label(v: f64, log: bool) -> String {
-    if log {
-        fmt_log_tick(v)
-    } else {
-        fmt_tick(v)
-    }
-}
-
-/// Draws one series given as one or more polylines (`runs`) with a single
-/// legend entry; an empty `runs` still produces the legend entry.
-pub(crate) fn draw_runs<'a, DB, X, Y>(
-    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
-    runs: &[Vec<(f64, f64)>],
-    style: SeriesStyle,
-    color: RGBColor,
-    label: &str,
-    theme: &Theme,
-) -> DrawResult
-where
-    DB: DrawingBackend + 'a,
-    X: Ranged<ValueType = f64>,
-    Y: Ranged<ValueType = f64>,
-{
-    let line = color.stroke_width(theme.line_width());
-    let dot = color.filled();
-    let r = theme.marker_radius();
-    let len = theme.px(26.0) as i32;
-    let (dash, gap) = (theme.px(9.0), theme.px(6.0));
-
-    // The legend entry rides on an empty series so it exists even when every
-    // run was clipped away.
-    let anno = chart
-        .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
-        .map_err(de)?
-        .label(label);
-    match style {
-        SeriesStyle::Solid => {
-            anno.legend(move |(x, y)| PathElement::new(vec![(x, y), (x + len, y)], line));
-        }
-        SeriesStyle::Dashed => {
-            anno.legend(move |(x, y)| {
-                EmptyElement::at((x, y))
-                    + PathElement::new(vec![(0, 0), (len * 2 / 5, 0)], line)
-                    + PathElement::new(vec![(len * 3 / 5, 0), (len, 0)], line)
-            });
-        }
-        SeriesStyle::Markers => {
-            anno.legend(move |(x, y)| Circle::new((x + len / 2, y), r, dot));
-        }
-        SeriesStyle::LineMarkers => {
-            anno.legend(move |(x, y)| {
-                EmptyElement::at((x, y))
-                    + PathElement::new(vec![(0, 0), (len, 0)], line)
-                    + Circle::new((len / 2, 0), r, dot)
-            });
-        }
-    }
-
-    for run in runs {
-        match style {
-            SeriesStyle::Solid | SeriesStyle::LineMarkers => {
-                chart
-                    .draw_series(LineSeries::new(run.iter().copied(), line))
-                    .map_err(de)?;
-            }
-            SeriesStyle::Dashed => {
-                chart
-                    .draw_series(DashedLineSeries::new(run.iter().copied(), dash, gap, line))
-                    .map_err(de)?;
-            }
-            SeriesStyle::Markers => {}
-        }
-        if matches!(style, SeriesStyle::Markers | SeriesStyle::LineMarkers) {
-            chart
-                .draw_series(run.iter().map(|&p| Circle::new(p, r, dot)))
-                .map_err(de)?;
-        }
-    }
-    Ok(())
-}

@@ -12,6 +12,7 @@ use crate::atomic;
 use crate::error::{Error, Result};
 use crate::figure::{Format, RenderedFiles, Size};
 use crate::font;
+use crate::marks::{self, Marks};
 
 /// Outcome of drawing: plotting-library errors are flattened to text.
 pub(crate) type DrawResult = std::result::Result<(), String>;
@@ -29,8 +30,9 @@ pub(crate) trait Draw {
     fn validate(&self) -> Result<()>;
     /// Size used by `save`.
     fn default_size(&self) -> Size;
-    /// Draws onto a white root area.
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult;
+    /// Draws onto a white root area, marking plot and series groups in
+    /// `marks` (which emits them only for SVG).
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, marks: &Marks) -> DrawResult;
 }
 
 fn prepare<C: Draw>(chart: &C, size: Size) -> Result<()> {
@@ -56,9 +58,13 @@ fn guarded(path: &Path, f: impl FnOnce() -> DrawResult) -> Result<()> {
     })
 }
 
-fn draw_root<C: Draw, DB: DrawingBackend>(chart: &C, root: DrawingArea<DB, Shift>) -> DrawResult {
+fn draw_root<C: Draw, DB: DrawingBackend>(
+    chart: &C,
+    root: DrawingArea<DB, Shift>,
+    marks: &Marks,
+) -> DrawResult {
     root.fill(&WHITE).map_err(de)?;
-    chart.draw(&root)?;
+    chart.draw(&root, marks)?;
     root.present().map_err(de)
 }
 
@@ -67,11 +73,12 @@ pub(crate) fn render_svg<C: Draw>(chart: &C, size: Size, path: Option<&Path>) ->
     prepare(chart, size)?;
     let label = path.map_or_else(|| PathBuf::from("<svg string>"), Path::to_path_buf);
     let mut out = String::new();
+    let marks = Marks::new(true);
     guarded(&label, || {
         let root = SVGBackend::with_string(&mut out, (size.width, size.height)).into_drawing_area();
-        draw_root(chart, root)
+        draw_root(chart, root, &marks)
     })?;
-    Ok(out)
+    Ok(marks::finish_svg(&out, &marks.take()))
 }
 
 /// Renders to `path` atomically.
@@ -94,7 +101,7 @@ pub(crate) fn render_file<C: Draw>(
                 guarded(path, || {
                     let root =
                         BitMapBackend::new(tmp, (size.width, size.height)).into_drawing_area();
-                    draw_root(chart, root)
+                    draw_root(chart, root, &Marks::new(false))
                 })
             })
         }
@@ -141,7 +148,7 @@ mod tests {
         {
             let root =
                 BitMapBackend::with_buffer(&mut buf, (w as u32, h as u32)).into_drawing_area();
-            draw_root(&chart, root).unwrap();
+            draw_root(&chart, root, &Marks::new(false)).unwrap();
         }
         buf[..rows * w * 3].chunks(3).filter(|p| p[0] < 128).count()
     }

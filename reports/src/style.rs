@@ -32,31 +32,70 @@ impl From<Rgb> for plotters::style::RGBColor {
     }
 }
 
-/// The fixed palette: (normalised aliases, colour). Colours follow the
-/// Okabe–Ito / Tableau colour-blind-friendly sets; method families share a
-/// hue family (INS oranges, MoRPI blues/greens, PiDR reds).
-const PALETTE: &[(&[&str], Rgb)] = &[
-    (&["gt", "truth", "ground-truth"], Rgb::new(0, 0, 0)),
-    (&["ins"], Rgb::new(230, 159, 0)),
-    (&["2d-ins", "ins-2d"], Rgb::new(213, 94, 0)),
-    (&["3d-ins", "ins-3d"], Rgb::new(140, 86, 75)),
-    (&["morpi"], Rgb::new(0, 114, 178)),
-    (&["morpi-a"], Rgb::new(86, 180, 233)),
-    (&["morpi-g"], Rgb::new(0, 158, 115)),
-    (&["morpi-pinn"], Rgb::new(117, 112, 179)),
-    (&["pidr"], Rgb::new(214, 39, 40)),
-    (&["pidr-ekf"], Rgb::new(204, 121, 167)),
-    (&["ekf-nhc"], Rgb::new(128, 128, 0)),
-    // the floors: dark, muted tones, apart from the methods' hues
-    (&["stay-at-start"], Rgb::new(60, 60, 60)),
-    (&["train-mean"], Rgb::new(31, 78, 121)),
-    (&["motion-prior"], Rgb::new(102, 51, 0)),
-    (
-        &["closed-form-reference", "closed-form", "reference"],
-        Rgb::new(96, 96, 96),
-    ),
-    (&["paper"], Rgb::new(170, 170, 170)),
+/// The report palette, in assignment order: the eight colours of Okabe and
+/// Ito's "Color Universal Design" set (2008, colour-blind safe), then seven
+/// darker tones chosen by a search that keeps every pair of all fifteen at a
+/// CIEDE2000 difference of at least 21.7 (the closest Okabe–Ito pair, orange
+/// and yellow) and every colour clearly apart from the white background.
+pub const PALETTE: [Rgb; 15] = [
+    Rgb::new(0x00, 0x00, 0x00), // black: ground truth
+    Rgb::new(0xD5, 0x5E, 0x00), // vermillion
+    Rgb::new(0xCC, 0x79, 0xA7), // reddish purple
+    Rgb::new(0x00, 0x72, 0xB2), // blue
+    Rgb::new(0x56, 0xB4, 0xE9), // sky blue
+    Rgb::new(0x00, 0x9E, 0x73), // bluish green
+    Rgb::new(0xE6, 0x9F, 0x00), // orange
+    Rgb::new(0xF0, 0xE4, 0x42), // yellow
+    Rgb::new(0x9F, 0x00, 0x07), // dark red
+    Rgb::new(0x8F, 0x18, 0x65), // wine
+    Rgb::new(0x86, 0x9C, 0x16), // olive
+    Rgb::new(0x0E, 0x5E, 0x49), // dark teal
+    Rgb::new(0x6F, 0x59, 0x33), // brown
+    Rgb::new(0x7C, 0x77, 0x7F), // grey
+    Rgb::new(0x00, 0x19, 0x90), // navy
 ];
+
+/// Palette entries from this index on are the extension tones; in figures
+/// with more than [`DASH_CUE_ABOVE`] series their lines are dashed as a
+/// second cue besides colour.
+pub(crate) const FIRST_EXTENSION: usize = 8;
+
+/// Figures with more series than this add dash patterns as a second cue.
+pub const DASH_CUE_ABOVE: usize = 8;
+
+/// Smallest CIEDE2000 difference between the colours of two series of one
+/// figure (see [`crate::ciede2000`]).
+pub const MIN_SERIES_DELTA_E: f64 = 20.0;
+
+/// The registry of known methods: (normalised aliases, palette index).
+const METHODS: &[(&[&str], usize)] = &[
+    (&["gt", "truth", "ground-truth"], 0),
+    (&["pidr"], 1),
+    (&["pidr-ekf"], 2),
+    (&["morpi-pinn"], 3),
+    (&["morpi-a", "morpi"], 4),
+    (&["morpi-g"], 5),
+    (&["2d-ins", "ins-2d", "ins"], 6),
+    (
+        &[
+            "unaided-ins-reference",
+            "closed-form-reference",
+            "closed-form",
+            "reference",
+        ],
+        7,
+    ),
+    (&["pidr-(transductive)", "pidr-transductive"], 8),
+    (&["pidr-(aided)", "pidr-aided"], 9),
+    (&["3d-ins", "ins-3d"], 10),
+    (&["ekf-nhc"], 11),
+    (&["stay-at-start"], 12),
+    (&["train-mean"], 13),
+    (&["motion-prior"], 14),
+];
+
+/// How much the paper's bars are lightened towards white (see [`paper_tint`]).
+pub const PAPER_TINT: f64 = 0.6;
 
 /// Normalises a method name for matching: lower case, and every run of
 /// spaces, underscores or hyphens becomes one `-` (so `"2D INS"`,
@@ -78,15 +117,68 @@ pub fn normalize_method_name(name: &str) -> String {
     out
 }
 
-/// The colour for a method name, matched case-insensitively.
+/// The report-wide colour for a method name, matched case- and
+/// separator-insensitively (see [`normalize_method_name`]).
 ///
-/// Known methods (`GT`/`truth`, `INS`, `2D INS`, `3D INS`, `MoRPI`,
-/// `MoRPI-A`, `MoRPI-G`, `MoRPI-PINN`, `PiDR`, `PiDR-EKF`, `EKF-NHC`,
-/// `closed-form reference`, `paper`) get a fixed colour; any other name gets
-/// a deterministic colour derived from a hash of its normalised form.
+/// Known methods get a fixed [`PALETTE`] entry: `GT` black, `PiDR`
+/// vermillion, `PiDR-EKF` reddish purple, `MoRPI-PINN` blue, `MoRPI-A` (and
+/// the paper's `MoRPI`) sky blue, `MoRPI-G` bluish green, `2D INS` (and
+/// `INS`) orange, the unaided-INS / closed-form reference yellow,
+/// `PiDR (transductive)` dark red, `PiDR (aided)` wine, `3D INS` olive,
+/// `EKF-NHC` dark teal, and the floors `stay-at-start` brown, `train-mean`
+/// grey, `motion-prior` navy. A name that starts with a known name followed
+/// by a space (`"PiDR rosbot [R1,R4]"`, a training of PiDR) takes that
+/// method's colour; any other name gets a deterministic colour derived from
+/// a hash of its normalised form. Figures still separate series whose
+/// colours come out too close (see [`figure_colors`]).
 pub fn method_color(name: &str) -> Rgb {
     let key = normalize_method_name(name);
-    known_color(&key).unwrap_or_else(|| hashed_color(&key))
+    known_index(&key).map_or_else(|| hashed_color(&key), |i| PALETTE[i])
+}
+
+/// The lighter tint of a method colour used for the paper's bars.
+pub fn paper_tint(c: Rgb) -> Rgb {
+    crate::color::tint(c, PAPER_TINT)
+}
+
+/// Colours for the series of one figure, in order: each keeps its
+/// preferred colour (explicit or [`method_color`]) when that is at least
+/// [`MIN_SERIES_DELTA_E`] (CIEDE2000) from every colour chosen before it;
+/// otherwise it takes the first [`PALETTE`] entry that is, or failing that
+/// (more series than the palette can separate) the entry farthest from all
+/// chosen ones. Deterministic: the same preferences give the same colours.
+pub fn figure_colors(preferred: &[Rgb]) -> Vec<Rgb> {
+    let mut chosen: Vec<Rgb> = Vec::with_capacity(preferred.len());
+    for &want in preferred {
+        let min_to_chosen = |c: Rgb| {
+            chosen
+                .iter()
+                .map(|&o| crate::color::ciede2000(c, o))
+                .fold(f64::INFINITY, f64::min)
+        };
+        let pick = if min_to_chosen(want) >= MIN_SERIES_DELTA_E {
+            want
+        } else if let Some(&p) = PALETTE
+            .iter()
+            .find(|&&p| min_to_chosen(p) >= MIN_SERIES_DELTA_E)
+        {
+            p
+        } else {
+            PALETTE
+                .iter()
+                .copied()
+                .max_by(|&a, &b| min_to_chosen(a).total_cmp(&min_to_chosen(b)))
+                .unwrap_or(want)
+        };
+        chosen.push(pick);
+    }
+    chosen
+}
+
+/// Whether a figure colour is one of the palette's extension tones, which
+/// get a dashed line as a second cue in crowded figures.
+pub(crate) fn is_extension_tone(c: Rgb) -> bool {
+    PALETTE[FIRST_EXTENSION..].contains(&c)
 }
 
 /// Whether `name` denotes the ground truth (`GT`, `truth`, `ground truth`,
@@ -98,11 +190,26 @@ pub fn is_truth(name: &str) -> bool {
     )
 }
 
-fn known_color(key: &str) -> Option<Rgb> {
-    PALETTE
+fn exact_index(key: &str) -> Option<usize> {
+    METHODS
         .iter()
         .find(|(aliases, _)| aliases.contains(&key))
-        .map(|(_, c)| *c)
+        .map(|&(_, i)| i)
+}
+
+/// The exact alias, else the longest alias that `key` starts with at a
+/// separator (so `pidr-rosbot` is PiDR but `pidrx` is not).
+fn known_index(key: &str) -> Option<usize> {
+    exact_index(key).or_else(|| {
+        METHODS
+            .iter()
+            .flat_map(|&(aliases, i)| aliases.iter().map(move |a| (*a, i)))
+            .filter(|(a, _)| {
+                key.len() > a.len() && key.starts_with(a) && key[a.len()..].starts_with('-')
+            })
+            .max_by_key(|(a, _)| a.len())
+            .map(|(_, i)| i)
+    })
 }
 
 /// FNV-1a hash of the normalised name mapped to a hue; saturation and
@@ -159,23 +266,95 @@ mod tests {
     fn method_color_distinguishes_all_known_methods() {
         let names = [
             "GT",
-            "INS",
             "2D INS",
             "3D INS",
-            "MoRPI",
             "MoRPI-A",
             "MoRPI-G",
             "MoRPI-PINN",
             "PiDR",
             "PiDR-EKF",
+            "PiDR (transductive)",
+            "PiDR (aided)",
             "EKF-NHC",
-            "closed-form reference",
-            "paper",
+            "stay-at-start",
+            "train-mean",
+            "motion-prior",
+            "unaided-INS reference",
         ];
         let mut colors: Vec<Rgb> = names.iter().map(|n| method_color(n)).collect();
         colors.sort_by_key(|c| (c.r, c.g, c.b));
         colors.dedup();
         assert_eq!(colors.len(), names.len());
+    }
+
+    /// The closest Okabe–Ito pair (orange, yellow) is 21.72 apart; the
+    /// extension was chosen not to come closer.
+    const PALETTE_MIN_DELTA_E: f64 = 21.7;
+
+    #[test]
+    fn palette_pairs_differ_by_at_least_the_okabe_ito_minimum() {
+        for (i, &a) in PALETTE.iter().enumerate() {
+            for &b in &PALETTE[i + 1..] {
+                let d = crate::color::ciede2000(a, b);
+                assert!(
+                    d >= PALETTE_MIN_DELTA_E,
+                    "{} vs {}: {d:.2}",
+                    a.hex(),
+                    b.hex()
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn method_color_matches_a_known_prefix_at_a_separator() {
+        assert_eq!(method_color("PiDR rosbot [R1,R4]"), method_color("PiDR"));
+        assert_eq!(
+            method_color("MoRPI-PINN rosbot [R1,R4]"),
+            method_color("MoRPI-PINN")
+        );
+        assert_eq!(method_color("PiDR-EKF set-1"), method_color("PiDR-EKF"));
+        assert_ne!(method_color("PiDRx"), method_color("PiDR"));
+    }
+
+    #[test]
+    fn figure_colors_separates_near_identical_preferences() {
+        let near = [
+            Rgb::new(177, 37, 65),
+            Rgb::new(194, 41, 97),
+            Rgb::new(177, 37, 66),
+        ];
+        let got = figure_colors(&near);
+        assert_eq!(got[0], near[0], "the first keeps its colour");
+        for (i, &a) in got.iter().enumerate() {
+            for &b in &got[i + 1..] {
+                assert!(crate::color::ciede2000(a, b) >= MIN_SERIES_DELTA_E);
+            }
+        }
+        // far-apart preferences are kept as they are
+        let far = [
+            method_color("PiDR"),
+            method_color("MoRPI-A"),
+            method_color("GT"),
+        ];
+        assert_eq!(figure_colors(&far), far.to_vec());
+    }
+
+    #[test]
+    fn figure_colors_gives_same_method_variants_distinct_hues() {
+        let names = [
+            "PiDR auv",
+            "PiDR data_only auv",
+            "PiDR no_time auv",
+            "PiDR time_only auv",
+        ];
+        let pref: Vec<Rgb> = names.iter().map(|n| method_color(n)).collect();
+        let got = figure_colors(&pref);
+        assert_eq!(got[0], method_color("PiDR"));
+        let mut dedup = got.clone();
+        dedup.sort_by_key(|c| (c.r, c.g, c.b));
+        dedup.dedup();
+        assert_eq!(dedup.len(), names.len());
     }
 
     #[test]

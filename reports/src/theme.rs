@@ -1,15 +1,14 @@
 //! The shared look of all charts: font sizes scaled to the image, grid and
 //! axis styling, tick formatting and legend boxes.
 
-use plotters::chart::{ChartContext, MeshStyle, SeriesLabelPosition};
+use plotters::chart::MeshStyle;
 use plotters::coord::ranged1d::Ranged;
-use plotters::coord::{CoordTranslate, Shift};
+use plotters::coord::Shift;
 use plotters::prelude::{DrawingArea, DrawingBackend};
-use plotters::style::{Color, IntoFont, RGBColor, TextStyle, BLACK, WHITE};
+use plotters::style::{Color, IntoFont, RGBColor, TextStyle, BLACK};
 
-use crate::figure::LegendPosition;
 use crate::font::FAMILY;
-use crate::render::{de, DrawResult};
+use crate::render::de;
 
 /// Scale factor and derived sizes for one image.
 #[derive(Debug, Clone, Copy)]
@@ -73,6 +72,11 @@ impl Theme {
         self.px(4.0)
     }
 
+    /// Radius of the small points of pointwise series.
+    pub(crate) fn point_radius(&self) -> f64 {
+        (1.6 * self.scale).max(1.0)
+    }
+
     /// Applies grid, axis and label styling to a mesh.
     pub(crate) fn style_mesh<X, Y, DB>(&self, mesh: &mut MeshStyle<'_, '_, X, Y, DB>)
     where
@@ -87,35 +91,6 @@ impl Theme {
             .label_style(self.font(16.0))
             .axis_desc_style(self.font(19.0))
             .set_all_tick_mark_size(self.px(5.0));
-    }
-
-    /// Draws the legend box if `pos` is not hidden.
-    pub(crate) fn draw_legend<'a, DB, CT>(
-        &self,
-        chart: &mut ChartContext<'a, DB, CT>,
-        pos: LegendPosition,
-    ) -> DrawResult
-    where
-        DB: DrawingBackend + 'a,
-        CT: CoordTranslate,
-    {
-        let position = match pos {
-            LegendPosition::Hidden | LegendPosition::Above => return Ok(()),
-            LegendPosition::UpperLeft => SeriesLabelPosition::UpperLeft,
-            LegendPosition::UpperRight => SeriesLabelPosition::UpperRight,
-            LegendPosition::LowerLeft => SeriesLabelPosition::LowerLeft,
-            LegendPosition::LowerRight => SeriesLabelPosition::LowerRight,
-        };
-        chart
-            .configure_series_labels()
-            .position(position)
-            .margin(self.px(12.0))
-            .legend_area_size(self.px(36.0))
-            .label_font(self.font(16.0))
-            .background_style(WHITE.mix(0.88))
-            .border_style(BLACK.mix(0.35))
-            .draw()
-            .map_err(de)
     }
 }
 
@@ -171,43 +146,6 @@ pub(crate) fn linear_range(min: f64, max: f64, pad_frac: f64) -> (f64, f64) {
     }
 }
 
-/// Padded `[lo, hi]` for a log axis covering positive `min..max`; the pad
-/// is `pad_frac` of the span in decades on each side.
-pub(crate) fn log_range(min: f64, max: f64, pad_frac: f64) -> (f64, f64) {
-    let mut f = if max > min {
-        10f64.powf(pad_frac * (max.log10() - min.log10()))
-    } else {
-        2.0
-    };
-    if !((max * f) / (min / f)).is_finite() {
-        // Padding would make the ratio overflow; show the data range as is.
-        f = 1.0;
-    }
-    let (mut lo, hi) = (min / f, max * f);
-    // plotters only places log ticks from the first power of ten upwards,
-    // so a range inside one decade would get none: start it at the decade.
-    let decade = 10f64.powf(lo.log10().floor());
-    if decade > 0.0 && decade * 10.0 > hi {
-        lo = decade;
-    }
-    (lo, hi)
-}
-
-/// Tick label for a log axis: plotters puts a tick at every 1..9 multiple
-/// of each power of ten, so only the 1, 2 and 5 multiples get a label.
-pub(crate) fn fmt_log_tick(v: f64) -> String {
-    if !(v > 0.0 && v.is_finite()) {
-        return String::new();
-    }
-    let mantissa = v / 10f64.powf(v.log10().floor());
-    let near = |m: f64| (mantissa - m).abs() < 1e-6 * m || (mantissa - m * 10.0).abs() < 1e-5;
-    if near(1.0) || near(2.0) || near(5.0) {
-        fmt_tick(v)
-    } else {
-        String::new()
-    }
-}
-
 /// Makes a linear axis range safe for plotters' tick search, which loops
 /// forever on infinite spans and misbehaves on spans that vanish next to
 /// the values' magnitude: the span must be finite, and thin spans are
@@ -221,20 +159,6 @@ pub(crate) fn checked_linear(lo: f64, hi: f64) -> Result<(f64, f64), String> {
     if span < min_span {
         let c = lo / 2.0 + hi / 2.0;
         return Ok((c - min_span / 2.0, c + min_span / 2.0));
-    }
-    Ok((lo, hi))
-}
-
-/// Like [`checked_linear`] for a logarithmic axis (`0 < lo <= hi`).
-pub(crate) fn checked_log(lo: f64, hi: f64) -> Result<(f64, f64), String> {
-    // plotters counts decades via `(hi / lo).ln()`; an infinite ratio makes
-    // its tick search loop for ~1e18 iterations.
-    let ratio = hi / lo;
-    if !(lo.is_normal() && lo > 0.0 && hi.is_finite() && ratio.is_finite()) {
-        return Err(format!("log axis range {lo:e}..{hi:e} cannot be drawn"));
-    }
-    if ratio < 1.0 + 1e-9 {
-        return Ok((lo / 1.1, hi * 1.1));
     }
     Ok((lo, hi))
 }
@@ -263,32 +187,10 @@ mod tests {
     }
 
     #[test]
-    fn fmt_log_tick_labels_only_one_two_five() {
-        assert_eq!(fmt_log_tick(0.01), "0.01");
-        assert_eq!(fmt_log_tick(0.02), "0.02");
-        assert_eq!(fmt_log_tick(0.05), "0.05");
-        assert_eq!(fmt_log_tick(0.07), "");
-        assert_eq!(fmt_log_tick(100.0), "100");
-        assert_eq!(fmt_log_tick(300.0), "");
-        assert_eq!(fmt_log_tick(0.0), "");
-    }
-
-    #[test]
-    fn log_range_inside_one_decade_starts_at_the_decade() {
-        let (lo, hi) = log_range(3.0, 8.0, 0.05);
-        assert_eq!(lo, 1.0);
-        assert!(hi > 8.0);
-        let (lo, _) = log_range(0.01, 5.0, 0.0);
-        assert_eq!(lo, 0.01);
-    }
-
-    #[test]
     fn ranges_pad_degenerate_input() {
         assert_eq!(linear_range(0.0, 0.0, 0.05), (-1.0, 1.0));
         let (lo, hi) = linear_range(0.0, 10.0, 0.05);
         assert!((lo + 0.5).abs() < 1e-12 && (hi - 10.5).abs() < 1e-12);
-        let (lo, hi) = log_range(1.0, 1.0, 0.05);
-        assert!(lo < 1.0 && hi > 1.0);
     }
 
     #[test]
@@ -298,9 +200,5 @@ mod tests {
         let (lo, hi) = checked_linear(1.0, 1.0 + 1e-15).unwrap();
         assert!(hi - lo >= 1e-9 * 0.999 && lo < 1.0 && hi > 1.0);
         assert_eq!(checked_linear(0.0, 2.0).unwrap(), (0.0, 2.0));
-        assert!(checked_log(1e-150, 1e150).is_ok());
-        assert!(checked_log(1e-300, 1e300).is_err());
-        assert!(checked_log(1e-310, 1e-300).is_err());
-        assert!(checked_log(0.0, 1.0).is_err());
     }
 }

@@ -1,22 +1,26 @@
-//! Trajectory plots in the North-East plane with an equal aspect ratio, the
-//! ground truth drawn first in black, and optional clipping of the view to
-//! the ground-truth extent so drifting estimates do not squash it.
+//! Trajectory plots in the North-East plane with an equal aspect ratio and
+//! optional clipping of the view to the ground-truth extent so drifting
+//! estimates do not squash it. Tracks are cut geometrically at the frame;
+//! pointwise series (see [`crate::SeriesStyle::Points`]) are drawn as points
+//! under the lines, and the ground truth last, in black, on top.
 
-use plotters::chart::ChartBuilder;
 use plotters::coord::Shift;
-use plotters::element::{EmptyElement, Rectangle, Text};
+use plotters::element::Text;
 use plotters::prelude::{DrawingArea, DrawingBackend};
 use plotters::style::text_anchor::{HPos, Pos, VPos};
-use plotters::style::{Color, WHITE};
 use serde::{Deserialize, Serialize};
 
+use crate::axis::{self, linear_ticks, Margins, MeshText, Ticks};
 use crate::error::{Error, Result};
 use crate::figure::{check, impl_render_methods, LegendPosition, Series, Size};
+use crate::frame::{Axis, Frame};
 use crate::legend::{self, Entry, Glyph};
-use crate::line_chart::draw_runs;
+use crate::line_chart::draw_order;
+use crate::marks::{Group, Marks};
+use crate::paint::{draw_shapes, looks, series_shapes, Coverage, Shapes};
 use crate::render::{de, Draw, DrawResult};
 use crate::style::is_truth;
-use crate::theme::{checked_linear, fmt_tick, Theme};
+use crate::theme::{checked_linear, Theme};
 
 /// Horizontal axis label of every trajectory plot.
 pub const EAST_LABEL: &str = "East [m]";
@@ -25,7 +29,8 @@ pub const NORTH_LABEL: &str = "North [m]";
 
 /// Trajectories in the North-East plane: each [`Series`] has `x` = East in metres
 /// and `y` = North in metres. One metre spans the same number of pixels on both
-/// axes. Series named `GT` / `truth` are drawn first, in black.
+/// axes. Series named `GT` / `truth` are drawn in black, last (on top), and
+/// listed first in the legend.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TrajectoryPlot {
     /// Title drawn above the plot.
@@ -35,7 +40,8 @@ pub struct TrajectoryPlot {
     /// When set to `m` (>= 1), the axes cover the ground-truth bounding box
     /// scaled by `m` about its centre (then widened for equal aspect);
     /// series leaving that view are cut at its edge and marked
-    /// `(clipped)` in the legend, and a note states the limit.
+    /// `(clipped)` in the legend (`(out of view)` when nothing of them is
+    /// inside), and a note under the plot states the limit.
     pub clip_to_truth_margin: Option<f64>,
     /// Legend placement.
     pub legend: LegendPosition,
@@ -48,7 +54,7 @@ impl TrajectoryPlot {
             title: title.into(),
             series: Vec::new(),
             clip_to_truth_margin: None,
-            legend: LegendPosition::UpperRight,
+            legend: LegendPosition::Auto,
         }
     }
 
@@ -135,75 +141,6 @@ pub(crate) fn equal_aspect_view(
     }
 }
 
-/// A point in data coordinates (East, North).
-type Point = (f64, f64);
-
-/// Liang–Barsky clipping of segment `a`-`b`; returns the visible part and
-/// whether it stops short of `b` (the segment leaves the view).
-fn clip_segment(a: Point, b: Point, v: &View) -> Option<(Point, Point, bool)> {
-    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-    let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
-    for (p, q) in [
-        (-dx, a.0 - v.x.0),
-        (dx, v.x.1 - a.0),
-        (-dy, a.1 - v.y.0),
-        (dy, v.y.1 - a.1),
-    ] {
-        if p == 0.0 {
-            if q < 0.0 {
-                return None;
-            }
-        } else {
-            let r = q / p;
-            if p < 0.0 {
-                t0 = t0.max(r);
-            } else {
-                t1 = t1.min(r);
-            }
-        }
-    }
-    if t0 > t1 {
-        return None;
-    }
-    let at = |t: f64| (a.0 + t * dx, a.1 + t * dy);
-    Some((at(t0), at(t1), t1 < 1.0))
-}
-
-/// Splits a polyline into the runs visible inside `v`.
-pub(crate) fn clip_polyline(pts: &[(f64, f64)], v: &View) -> Vec<Vec<(f64, f64)>> {
-    if pts.len() == 1 {
-        return if v.contains(pts[0]) {
-            vec![pts.to_vec()]
-        } else {
-            Vec::new()
-        };
-    }
-    let mut runs = Vec::new();
-    let mut cur: Vec<(f64, f64)> = Vec::new();
-    for w in pts.windows(2) {
-        match clip_segment(w[0], w[1], v) {
-            None => {
-                if !cur.is_empty() {
-                    runs.push(std::mem::take(&mut cur));
-                }
-            }
-            Some((a, b, leaves)) => {
-                if cur.is_empty() {
-                    cur.push(a);
-                }
-                cur.push(b);
-                if leaves {
-                    runs.push(std::mem::take(&mut cur));
-                }
-            }
-        }
-    }
-    if !cur.is_empty() {
-        runs.push(cur);
-    }
-    runs
-}
-
 impl Draw for TrajectoryPlot {
     fn title(&self) -> &str {
         &self.title
@@ -240,123 +177,163 @@ impl Draw for TrajectoryPlot {
         Size::new(900, 800)
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, marks: &Marks) -> DrawResult {
         let theme = Theme::for_dims(root.dim_in_pixel());
         let area = theme.titled(root, &self.title)?;
-        let ordered: Vec<&Series> = self
-            .series
-            .iter()
-            .filter(|s| is_truth(&s.name))
-            .chain(self.series.iter().filter(|s| !is_truth(&s.name)))
-            .collect();
-        // The legend strip is sized before the view is known, so assume
-        // every estimate might be marked as clipped.
-        let worst: Vec<Entry> = ordered
-            .iter()
-            .map(|s| Entry {
-                label: if self.clip_to_truth_margin.is_some() && !is_truth(&s.name) {
-                    format!("{} (clipped)", s.name)
-                } else {
-                    s.name.clone()
-                },
-                glyph: Glyph::Line(s.resolved_color().into(), s.style),
-            })
-            .collect();
-        let (strip, area) = legend::split(&theme, &area, self.legend, &worst)?;
-        let builder = |b: &mut ChartBuilder<'_, '_, DB>| {
-            b.margin(theme.px(18.0))
-                .x_label_area_size(theme.px(58.0))
-                .y_label_area_size(theme.px(76.0));
+        // The clipping note goes in a line of its own under the plot.
+        let note_h = theme.px(26.0) as i32;
+        let (area, note_area) = if self.clip_to_truth_margin.is_some() {
+            let h = area.dim_in_pixel().1 as i32;
+            let (a, n) = area.split_vertically(h - note_h);
+            (a, Some(n))
+        } else {
+            (area, None)
         };
-
-        // First pass: learn the plotting area's pixel size (building draws
-        // nothing), then choose ranges with equal metres per pixel.
-        let pixels = {
-            let mut b = ChartBuilder::on(&area);
-            builder(&mut b);
-            let probe = b.build_cartesian_2d(0.0..1.0, 0.0..1.0).map_err(de)?;
-            let (xr, yr) = probe.plotting_area().get_pixel_range();
-            (
-                (xr.end - xr.start).max(1) as u32,
-                (yr.end - yr.start).max(1) as u32,
-            )
+        let series: Vec<&Series> = self.series.iter().collect();
+        let looks = looks(&series);
+        // Legend order: the ground truth first, then the caller's order.
+        let legend_order: Vec<usize> = (0..series.len())
+            .filter(|&i| is_truth(&series[i].name))
+            .chain((0..series.len()).filter(|&i| !is_truth(&series[i].name)))
+            .collect();
+        let margins = Margins {
+            outer: theme.px(18.0),
+            x_area: theme.px(58.0),
+            y_area: theme.px(76.0),
         };
         let (centre, half) = self.region();
-        let mut view = equal_aspect_view(centre, half, pixels);
-        view.x = checked_linear(view.x.0, view.x.1)?;
-        view.y = checked_linear(view.y.0, view.y.1)?;
-
-        let mut b = ChartBuilder::on(&area);
-        builder(&mut b);
-        let mut chart = b
-            .build_cartesian_2d(view.x.0..view.x.1, view.y.0..view.y.1)
-            .map_err(de)?;
-        let fmt = |v: &f64| fmt_tick(*v);
-        let mut mesh = chart.configure_mesh();
-        theme.style_mesh(&mut mesh);
-        mesh.x_desc(EAST_LABEL)
-            .y_desc(NORTH_LABEL)
-            .x_label_formatter(&fmt)
-            .y_label_formatter(&fmt)
-            .draw()
-            .map_err(de)?;
-
-        let mut clipped_names = Vec::new();
-        let mut entries = Vec::new();
-        for s in ordered {
-            let pts: Vec<(f64, f64)> = s.x.iter().copied().zip(s.y.iter().copied()).collect();
-            let clipped =
-                self.clip_to_truth_margin.is_some() && !pts.iter().all(|&p| view.contains(p));
-            let runs = if clipped {
-                clip_polyline(&pts, &view)
-            } else {
-                vec![pts]
+        let frame_on =
+            |a: &DrawingArea<DB, Shift>| -> std::result::Result<(View, Ticks, Ticks), String> {
+                // Learn the plotting area's pixel size (building draws nothing),
+                // then choose ranges with equal metres per pixel.
+                let unit = Axis {
+                    lo: 0.0,
+                    hi: 1.0,
+                    log: false,
+                };
+                let (_, probe) = axis::build(
+                    a,
+                    margins,
+                    (&unit, &unit),
+                    (&Ticks::default(), &Ticks::default()),
+                )?;
+                let r = probe.rect;
+                let pixels = ((r.x1 - r.x0).max(1.0) as u32, (r.y1 - r.y0).max(1.0) as u32);
+                let mut view = equal_aspect_view(centre, half, pixels);
+                view.x = checked_linear(view.x.0, view.x.1)?;
+                view.y = checked_linear(view.y.0, view.y.1)?;
+                let per = theme.px(90.0).max(1);
+                let xt = linear_ticks(view.x.0, view.x.1, (pixels.0 / per).clamp(2, 12) as usize);
+                let yt = linear_ticks(view.y.0, view.y.1, (pixels.1 / per).clamp(2, 12) as usize);
+                Ok((view, xt, yt))
             };
-            let label = if clipped {
-                clipped_names.push(s.name.clone());
-                format!("{} (clipped)", s.name)
-            } else {
-                s.name.clone()
-            };
-            draw_runs(
-                &mut chart,
-                &runs,
-                s.style,
-                s.resolved_color().into(),
-                &label,
-                &theme,
-            )?;
-            entries.push(Entry {
-                label,
-                glyph: Glyph::Line(s.resolved_color().into(), s.style),
-            });
-        }
-        if let Some(strip) = strip {
-            legend::draw(&theme, &strip, &entries)?;
-        }
+        let axes = |v: &View| {
+            (
+                Axis {
+                    lo: v.x.0,
+                    hi: v.x.1,
+                    log: false,
+                },
+                Axis {
+                    lo: v.y.0,
+                    hi: v.y.1,
+                    log: false,
+                },
+            )
+        };
+        let shapes_in = |frame: &Frame| -> Vec<Shapes> {
+            series
+                .iter()
+                .zip(&looks)
+                .map(|(s, look)| {
+                    series_shapes(
+                        frame,
+                        s.x.iter().copied().zip(s.y.iter().copied()),
+                        look,
+                        &theme,
+                    )
+                })
+                .collect()
+        };
+        let labels_in = |view: &View, shapes: &[Shapes]| -> Vec<String> {
+            series
+                .iter()
+                .zip(shapes)
+                .map(|(s, sh)| {
+                    let outside = s.x.iter().zip(&s.y).any(|(&x, &y)| !view.contains((x, y)));
+                    if self.clip_to_truth_margin.is_none() || !outside {
+                        s.name.clone()
+                    } else if sh.is_empty() {
+                        format!("{} (out of view)", s.name)
+                    } else {
+                        format!("{} (clipped)", s.name)
+                    }
+                })
+                .collect()
+        };
 
-        if let Some(m) = self.clip_to_truth_margin {
-            let mut note = format!("axes limited to GT extent \u{d7}{m}");
-            if !clipped_names.is_empty() {
-                note.push_str(&format!("; clipped: {}", clipped_names.join(", ")));
+        // The legend is sized with the labels of the full-area view.
+        let (view0, xt0, yt0) = frame_on(&area)?;
+        let (xa0, ya0) = axes(&view0);
+        let (_, frame0) = axis::build(&area, margins, (&xa0, &ya0), (&xt0, &yt0))?;
+        let shapes0 = shapes_in(&frame0);
+        let labels = labels_in(&view0, &shapes0);
+        let entries: Vec<Entry> = legend_order
+            .iter()
+            .map(|&i| Entry {
+                label: labels[i].clone(),
+                glyph: Glyph::Line(looks[i]),
+            })
+            .collect();
+        let layout = legend::place(&theme, &area, self.legend, &entries, |a| {
+            let (view, xt, yt) = frame_on(a)?;
+            let (xa, ya) = axes(&view);
+            let (_, frame) = axis::build(a, margins, (&xa, &ya), (&xt, &yt))?;
+            let mut cover = Coverage::default();
+            for (sh, look) in shapes_in(&frame).iter().zip(&looks) {
+                cover.add_shapes(sh, look, &theme);
             }
-            let font = theme.font(14.0).pos(Pos::new(HPos::Left, VPos::Bottom));
-            let (tw, th) = area.estimate_text_size(&note, &font).map_err(de)?;
-            let pad = theme.px(5.0) as i32;
-            let (tw, th) = (tw as i32, th as i32);
-            let corner = (view.x.0, view.y.0);
-            chart
-                .draw_series(std::iter::once(
-                    EmptyElement::at(corner)
-                        + Rectangle::new(
-                            [(pad, -2 * pad - th), (3 * pad + tw, -pad)],
-                            WHITE.mix(0.85).filled(),
-                        )
-                        + Text::new(note, (2 * pad, -pad - pad / 2), font),
-                ))
+            Ok((frame.rect, cover))
+        })?;
+
+        let (view, xt, yt) = frame_on(&layout.area)?;
+        let (xa, ya) = axes(&view);
+        let (mut chart, frame) = axis::build(&layout.area, margins, (&xa, &ya), (&xt, &yt))?;
+        let text = MeshText {
+            x_desc: Some(EAST_LABEL),
+            y_desc: NORTH_LABEL,
+            x_labels: true,
+        };
+        axis::draw_mesh(&mut chart, root, &theme, &frame, (&xt, &yt), &text)?;
+        let shapes = shapes_in(&frame);
+        let final_labels = labels_in(&view, &shapes);
+        let mut cover = Coverage::default();
+        marks.begin(root, Group::Plot, "", &frame.rect)?;
+        for i in draw_order(&series) {
+            marks.begin(root, Group::Series, &series[i].name, &frame.rect)?;
+            draw_shapes(root, &shapes[i], &looks[i], &theme, &mut cover)?;
+            marks.end(root)?;
+        }
+        marks.end(root)?;
+        legend::draw(&theme, root, &layout, &entries)?;
+
+        if let (Some(m), Some(note_area)) = (self.clip_to_truth_margin, note_area) {
+            let clipped: Vec<&str> = legend_order
+                .iter()
+                .filter(|&&i| final_labels[i] != series[i].name)
+                .map(|&i| series[i].name.as_str())
+                .collect();
+            let mut note = format!("axes limited to GT extent \u{d7}{m}");
+            if !clipped.is_empty() {
+                note.push_str(&format!("; cut at the frame: {}", clipped.join(", ")));
+            }
+            let font = theme.font(14.0).pos(Pos::new(HPos::Center, VPos::Center));
+            let w = note_area.dim_in_pixel().0 as i32;
+            note_area
+                .draw(&Text::new(note, (w / 2, note_h / 2), font))
                 .map_err(de)?;
         }
-        theme.draw_legend(&mut chart, self.legend)
+        Ok(())
     }
 }
 
@@ -375,22 +352,6 @@ mod tests {
             assert!((mx - my).abs() < 1e-12 * mx, "{pw}x{ph}: {mx} vs {my}");
             assert!(v.x.1 - v.x.0 >= 600.0 - 1e-9 && v.y.1 - v.y.0 >= 40.0 - 1e-9);
         }
-    }
-
-    #[test]
-    fn clip_polyline_splits_at_view_edges() {
-        let v = View {
-            x: (0.0, 10.0),
-            y: (0.0, 10.0),
-        };
-        // in -> out -> back in
-        let pts = [(5.0, 5.0), (20.0, 5.0), (5.0, 6.0)];
-        let runs = clip_polyline(&pts, &v);
-        assert_eq!(runs.len(), 2);
-        assert_eq!(runs[0], vec![(5.0, 5.0), (10.0, 5.0)]);
-        assert!((runs[1][0].0 - 10.0).abs() < 1e-12);
-        assert_eq!(*runs[1].last().unwrap(), (5.0, 6.0));
-        assert!(clip_polyline(&[(50.0, 50.0), (60.0, 60.0)], &v).is_empty());
     }
 
     #[test]

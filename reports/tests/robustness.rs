@@ -16,7 +16,6 @@ fn infinite_axis_span_gives_render_error_instead_of_hanging() {
     for c in [
         line(vec![0.0, 1.0], vec![-1e308, 1e308], false),
         line(vec![-1e308, 1e308], vec![0.0, 1.0], false),
-        line(vec![0.0, 1.0], vec![1e-300, 1e300], true),
     ] {
         assert!(matches!(c.render_svg_string(S), Err(Error::Render { .. })));
     }
@@ -37,6 +36,8 @@ fn degenerate_or_tiny_ranges_render_when_finite() {
         line(vec![0.0, 1.0], vec![1.0, 1.0 + 1e-15], false),
         line(vec![0.0, 1e-300], vec![1e-300, 2e-300], false),
         line(vec![0.0, 1.0], vec![1e-150, 1e150], true),
+        // log axes are drawn in log10 coordinates: 600 decades are finite
+        line(vec![0.0, 1.0], vec![1e-300, 1e300], true),
         line(vec![5.0, 5.0], vec![5.0, 5.0], true),
         line(vec![5.0, 5.0], vec![0.0, 0.0], false),
     ] {
