@@ -102,13 +102,21 @@ pub(crate) fn linear_ticks(lo: f64, hi: f64, target: usize) -> Ticks {
     }
 }
 
-/// A log axis range covering `min..=max` (both > 0) in whole decades, at
-/// least one decade long, so at least two decades carry a label.
-pub(crate) fn log_extent(min: f64, max: f64) -> (f64, f64) {
-    let lo = min.log10().floor();
-    let mut hi = max.log10().ceil();
-    if hi <= lo {
-        hi = lo + 1.0;
+/// A log axis range covering `min..=max` (both > 0), padded by `pad` of
+/// the span in decades on each side (at most 0.2 decades); widened to
+/// whole decades when fewer
+/// than two decades would fall inside, so at least two carry a label.
+pub(crate) fn log_extent(min: f64, max: f64, pad: f64) -> (f64, f64) {
+    let (a, b) = (min.log10(), max.log10());
+    let pad = (pad * (b - a)).min(0.2);
+    let (mut lo, mut hi) = (a - pad, b + pad);
+    let decades_inside = (hi + 1e-9).floor() - (lo - 1e-9).ceil() + 1.0;
+    if decades_inside < 2.0 {
+        lo = (lo + 1e-9).floor();
+        hi = (hi - 1e-9).ceil();
+        if hi <= lo {
+            hi = lo + 1.0;
+        }
     }
     (10f64.powf(lo), 10f64.powf(hi))
 }
@@ -262,19 +270,19 @@ mod tests {
 
     #[test]
     fn log_ticks_label_every_decade_and_mark_minor_ticks() {
-        let (lo, hi) = log_extent(0.0015, 45.0);
-        assert_eq!((lo, hi), (0.001, 100.0));
-        let t = log_ticks(lo, hi);
+        let t = log_ticks(0.001, 100.0);
         assert_eq!(t.major, vec![0.001, 0.01, 0.1, 1.0, 10.0, 100.0]);
         assert_eq!(t.minor.len(), 5 * 8);
+        let (lo, hi) = log_extent(0.0015, 45.0, 0.0);
+        assert!((lo - 0.0015).abs() < 1e-12 && (hi - 45.0).abs() < 1e-9);
         assert!(t.minor.iter().any(|&v| (v - 0.02).abs() < 1e-12));
     }
 
     #[test]
     fn log_extent_never_leaves_a_single_labelled_decade() {
-        let (lo, hi) = log_extent(4.0, 60.0);
+        let (lo, hi) = log_extent(4.0, 60.0, 0.0);
         assert_eq!((lo, hi), (1.0, 100.0));
-        let (lo, hi) = log_extent(3.0, 8.0);
+        let (lo, hi) = log_extent(3.0, 8.0, 0.05);
         assert_eq!((lo, hi), (1.0, 10.0));
         let t = log_ticks(lo, hi);
         assert_eq!(t.major, vec![1.0, 2.0, 5.0, 10.0]);

@@ -209,7 +209,7 @@ impl Draw for BarChart {
                 (a.min(v), b.max(v))
             });
         let ya = if self.log_y {
-            log_axis(min, max)?
+            log_axis(min, max, 0.05)?
         } else {
             let y = linear_bar_range(min, max);
             linear_axis(y.start, y.end)?

@@ -68,6 +68,7 @@ mod paint;
 mod render;
 mod report;
 mod style;
+pub mod svg_check;
 mod table;
 mod theme;
 mod trajectory;

@@ -110,8 +110,8 @@ impl LineChart {
     }
 
     /// The axes shown: the data extent (5 % padding on a linear y axis,
-    /// room for edge markers on a linear x axis, whole decades on a log
-    /// axis).
+    /// room for edge markers on the x axis, at least two labelled decades
+    /// on a log axis).
     fn axes(&self) -> std::result::Result<(Axis, Axis), String> {
         let ((x0, x1), (y0, y1)) = self.extent();
         let markers = self.series.iter().any(|s| {
@@ -124,7 +124,7 @@ impl LineChart {
             )
         });
         let x = if self.log_x {
-            log_axis(x0, x1)?
+            log_axis(x0, x1, if markers { 0.03 } else { 0.0 })?
         } else {
             let pad = if markers { 0.02 } else { 0.0 };
             let (lo, hi) = if x1 > x0 {
@@ -135,7 +135,7 @@ impl LineChart {
             linear_axis(lo, hi)?
         };
         let y = if self.log_y {
-            log_axis(y0, y1)?
+            log_axis(y0, y1, 0.03)?
         } else {
             let (lo, hi) = linear_range(y0, y1, 0.05);
             linear_axis(lo, hi)?
@@ -150,9 +150,9 @@ pub(crate) fn linear_axis(lo: f64, hi: f64) -> std::result::Result<Axis, String>
     Ok(Axis { lo, hi, log: false })
 }
 
-/// A checked log axis over whole decades covering `min..=max`.
-pub(crate) fn log_axis(min: f64, max: f64) -> std::result::Result<Axis, String> {
-    let (lo, hi) = log_extent(min, max);
+/// A checked log axis covering `min..=max` (see [`log_extent`]).
+pub(crate) fn log_axis(min: f64, max: f64, pad: f64) -> std::result::Result<Axis, String> {
+    let (lo, hi) = log_extent(min, max, pad);
     if !(lo.is_normal() && lo > 0.0 && hi.is_finite()) {
         return Err(format!("log axis range {min:e}..{max:e} cannot be drawn"));
     }

@@ -96,6 +96,9 @@ impl Coverage {
         if let Some(rad) = look.marker_radius(theme) {
             self.points.extend(s.points.iter().map(|&p| (p, rad)));
         }
+        if let Some(p) = s.dot {
+            self.points.push((p, f64::from(theme.marker_radius())));
+        }
     }
 
     /// Adds a closed outline (a band).
@@ -119,12 +122,14 @@ pub(crate) struct Shapes {
     pub(crate) runs: Vec<Vec<Px>>,
     /// Marker centres (markers that fit entirely inside).
     pub(crate) points: Vec<Px>,
+    /// A line series that stays on one pixel, drawn as one marker.
+    pub(crate) dot: Option<Px>,
 }
 
 impl Shapes {
     /// Whether nothing of the series is visible.
     pub(crate) fn is_empty(&self) -> bool {
-        self.runs.is_empty() && self.points.is_empty()
+        self.runs.is_empty() && self.points.is_empty() && self.dot.is_none()
     }
 }
 
@@ -183,6 +188,14 @@ pub(crate) fn draw_shapes<DB: DrawingBackend>(
         for &p in &shapes.points {
             root.draw(&Circle::new(round(p), r, dot)).map_err(de)?;
         }
+    }
+    if let Some(p) = shapes.dot {
+        root.draw(&Circle::new(
+            round(p),
+            theme.marker_radius(),
+            look.color.filled(),
+        ))
+        .map_err(de)?;
     }
     cover.add_shapes(shapes, look, theme);
     Ok(())

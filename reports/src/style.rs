@@ -95,7 +95,7 @@ const METHODS: &[(&[&str], usize)] = &[
 ];
 
 /// How much the paper's bars are lightened towards white (see [`paper_tint`]).
-pub const PAPER_TINT: f64 = 0.6;
+pub const PAPER_TINT: f64 = 0.5;
 
 /// Normalises a method name for matching: lower case, and every run of
 /// spaces, underscores or hyphens becomes one `-` (so `"2D INS"`,
@@ -144,7 +144,8 @@ pub fn paper_tint(c: Rgb) -> Rgb {
 /// Colours for the series of one figure, in order: each keeps its
 /// preferred colour (explicit or [`method_color`]) when that is at least
 /// [`MIN_SERIES_DELTA_E`] (CIEDE2000) from every colour chosen before it;
-/// otherwise it takes the first [`PALETTE`] entry that is, or failing that
+/// otherwise it takes the first [`PALETTE`] entry after black (kept for
+/// the ground truth) that is, or failing that
 /// (more series than the palette can separate) the entry farthest from all
 /// chosen ones. Deterministic: the same preferences give the same colours.
 pub fn figure_colors(preferred: &[Rgb]) -> Vec<Rgb> {

@@ -74,7 +74,7 @@ impl Theme {
 
     /// Radius of the small points of pointwise series.
     pub(crate) fn point_radius(&self) -> f64 {
-        (1.6 * self.scale).max(1.0)
+        (2.0 * self.scale).max(1.0)
     }
 
     /// Applies grid, axis and label styling to a mesh.
