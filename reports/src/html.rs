@@ -17,7 +17,10 @@ pub fn escape_html(s: &str) -> String {
     out
 }
 
-/// Inline style sheet: no external fonts or resources.
+/// Inline style sheet: no external fonts or resources. Tables are set
+/// compact (smaller font, header cells that wrap, the paper's value on a
+/// line beneath ours) so they fit the 1040 px column; a table that still
+/// does not scrolls inside its own `div.table-wrap`, never the page.
 pub(crate) const CSS: &str = "\
 body{font-family:-apple-system,'Segoe UI','DejaVu Sans',Helvetica,Arial,sans-serif;\
 color:#222;background:#fff;max-width:1040px;margin:2em auto;padding:0 1.2em;line-height:1.5}\
@@ -25,13 +28,15 @@ h1{font-size:1.9em;border-bottom:2px solid #333;padding-bottom:.2em}\
 h2{font-size:1.4em;margin-top:2em;border-bottom:1px solid #ccc;padding-bottom:.15em}\
 nav ol{margin:.3em 0 1.5em}\
 code{background:#f3f3f3;padding:0 .25em;border-radius:3px;font-size:.92em}\
-table{border-collapse:collapse;margin:1em 0;font-size:.95em}\
-caption{caption-side:top;text-align:left;font-weight:600;padding:.3em 0}\
-th,td{border:1px solid #bbb;padding:.3em .6em;vertical-align:top}\
-th{background:#f0f0f0;text-align:left}\
+div.table-wrap{max-width:100%;overflow-x:auto;margin:1em 0}\
+table{border-collapse:collapse;font-size:.84em;line-height:1.3;max-width:100%}\
+caption{caption-side:top;text-align:left;font-weight:600;padding:.3em 0;font-size:1.1em}\
+th,td{border:1px solid #bbb;padding:.25em .4em;vertical-align:top}\
+th{background:#f0f0f0;text-align:left;white-space:normal;overflow-wrap:anywhere;hyphens:auto}\
+td{overflow-wrap:break-word}\
 td.num{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}\
 td.missing{color:#999;text-align:center}\
-span.ref{color:#666;font-size:.9em}\
+span.ref{display:block;color:#666;font-size:.88em;white-space:nowrap}\
 p.note{color:#555;font-size:.9em;margin:.2em 0}\
 figure{margin:1.5em 0;text-align:center}\
 figure img{max-width:100%;height:auto;border:1px solid #e4e4e4}\

@@ -332,7 +332,7 @@ impl Table {
     /// Like [`Table::to_html`] with a caller-supplied, already escaped caption.
     pub(crate) fn html_with_caption(&self, caption_html: &str) -> Result<String> {
         self.validate()?;
-        let mut out = String::from("<table>\n");
+        let mut out = String::from("<div class=\"table-wrap\">\n<table>\n");
         if !caption_html.is_empty() {
             out.push_str(&format!("<caption>{caption_html}</caption>\n"));
         }
@@ -348,7 +348,7 @@ impl Table {
             }
             out.push_str("</tr>\n");
         }
-        out.push_str("</tbody>\n</table>\n");
+        out.push_str("</tbody>\n</table>\n</div>\n");
         for note in &self.notes {
             out.push_str(&format!(
                 "<p class=\"note\">Note: {}</p>\n",
