@@ -139,7 +139,7 @@ pub(crate) fn log_ticks(lo: f64, hi: f64) -> Ticks {
                 continue;
             }
             let labelled = if m == 1 {
-                (e - e0) as usize % every == 0
+                ((e - e0) as usize).is_multiple_of(every)
             } else {
                 decades <= 2 && (m == 2 || m == 5)
             };
@@ -179,7 +179,7 @@ pub(crate) struct Margins {
 }
 
 /// Builds the chart (drawing nothing yet) and the frame it defines.
-pub(crate) fn build<'a, 'b, DB: DrawingBackend>(
+pub(crate) fn build<'a, DB: DrawingBackend>(
     area: &'a DrawingArea<DB, Shift>,
     m: Margins,
     (x, y): (&Axis, &Axis),

@@ -72,7 +72,7 @@ impl Axis {
     /// Position of `v` along the axis: 0 at `lo`, 1 at `hi`; `None` for a
     /// value a log axis cannot show.
     fn frac(&self, v: f64) -> Option<f64> {
-        if self.log && !(v > 0.0) {
+        if self.log && (v.is_nan() || v <= 0.0) {
             return None;
         }
         let (a, b) = self.t_range();

@@ -11,8 +11,14 @@
 //! (`assets/LICENSE-DejaVu.txt`), so output never depends on the fonts
 //! installed on the machine.
 //!
-//! Colours are fixed per method name ([`method_color`]), so a method looks
-//! the same in every figure.
+//! Colours are fixed per method name ([`method_color`], from the
+//! Okabe–Ito based [`PALETTE`]), so a method looks the same in every
+//! figure; a figure whose series would come out too alike gives them
+//! other palette colours ([`figure_colors`], CIEDE2000 >= 20). All data is
+//! clipped to the plotting rectangle before drawing, methods that output
+//! independent points per epoch can be drawn as points
+//! ([`Series::pointwise`]), and [`svg_check::check_svg`] checks a rendered
+//! SVG for data outside its frame, look-alike series and overlapping text.
 //!
 //! ```
 //! use reports::{Band, Cell, LineChart, Report, Section, Series, SeriesStyle, Table};

@@ -267,6 +267,34 @@ pub(crate) fn draw_bar<DB: DrawingBackend>(
     Ok(())
 }
 
+/// The looks of a figure's series: report-wide colours made distinct per
+/// figure (the ground truth first, so it keeps black), dashes as a second
+/// cue for the palette's extension tones in crowded figures.
+pub(crate) fn looks(series: &[&crate::figure::Series]) -> Vec<Look> {
+    use crate::style::{figure_colors, is_extension_tone, is_truth, DASH_CUE_ABOVE};
+    let mut order: Vec<usize> = (0..series.len())
+        .filter(|&i| is_truth(&series[i].name))
+        .collect();
+    order.extend((0..series.len()).filter(|&i| !is_truth(&series[i].name)));
+    let preferred: Vec<crate::style::Rgb> =
+        order.iter().map(|&i| series[i].resolved_color()).collect();
+    let assigned = figure_colors(&preferred);
+    let mut colors = vec![crate::style::Rgb::new(0, 0, 0); series.len()];
+    for (k, &i) in order.iter().enumerate() {
+        colors[i] = assigned[k];
+    }
+    let crowded = series.len() > DASH_CUE_ABOVE;
+    series
+        .iter()
+        .zip(colors)
+        .map(|(s, c)| Look {
+            color: c.into(),
+            style: s.style,
+            dash_cue: crowded && is_extension_tone(c),
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -324,32 +352,4 @@ mod tests {
         assert_eq!(c.hits(&hit), 1);
         assert_eq!(c.hits(&miss), 0);
     }
-}
-
-/// The looks of a figure's series: report-wide colours made distinct per
-/// figure (the ground truth first, so it keeps black), dashes as a second
-/// cue for the palette's extension tones in crowded figures.
-pub(crate) fn looks(series: &[&crate::figure::Series]) -> Vec<Look> {
-    use crate::style::{figure_colors, is_extension_tone, is_truth, DASH_CUE_ABOVE};
-    let mut order: Vec<usize> = (0..series.len())
-        .filter(|&i| is_truth(&series[i].name))
-        .collect();
-    order.extend((0..series.len()).filter(|&i| !is_truth(&series[i].name)));
-    let preferred: Vec<crate::style::Rgb> =
-        order.iter().map(|&i| series[i].resolved_color()).collect();
-    let assigned = figure_colors(&preferred);
-    let mut colors = vec![crate::style::Rgb::new(0, 0, 0); series.len()];
-    for (k, &i) in order.iter().enumerate() {
-        colors[i] = assigned[k];
-    }
-    let crowded = series.len() > DASH_CUE_ABOVE;
-    series
-        .iter()
-        .zip(colors)
-        .map(|(s, c)| Look {
-            color: c.into(),
-            style: s.style,
-            dash_cue: crowded && is_extension_tone(c),
-        })
-        .collect()
 }

@@ -159,13 +159,13 @@ pub fn figure_colors(preferred: &[Rgb]) -> Vec<Rgb> {
         };
         let pick = if min_to_chosen(want) >= MIN_SERIES_DELTA_E {
             want
-        } else if let Some(&p) = PALETTE
+        } else if let Some(&p) = PALETTE[1..]
             .iter()
             .find(|&&p| min_to_chosen(p) >= MIN_SERIES_DELTA_E)
         {
             p
         } else {
-            PALETTE
+            PALETTE[1..]
                 .iter()
                 .copied()
                 .max_by(|&a, &b| min_to_chosen(a).total_cmp(&min_to_chosen(b)))
@@ -352,6 +352,7 @@ mod tests {
         let pref: Vec<Rgb> = names.iter().map(|n| method_color(n)).collect();
         let got = figure_colors(&pref);
         assert_eq!(got[0], method_color("PiDR"));
+        assert!(!got.contains(&Rgb::new(0, 0, 0)), "black is the truth's");
         let mut dedup = got.clone();
         dedup.sort_by_key(|c| (c.r, c.g, c.b));
         dedup.dedup();
