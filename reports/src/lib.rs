@@ -11,8 +11,14 @@
 //! (`assets/LICENSE-DejaVu.txt`), so output never depends on the fonts
 //! installed on the machine.
 //!
-//! Colours are fixed per method name ([`method_color`]), so a method looks
-//! the same in every figure.
+//! Colours are fixed per method name ([`method_color`], from the
+//! Okabe–Ito based [`PALETTE`]), so a method looks the same in every
+//! figure; a figure whose series would come out too alike gives them
+//! other palette colours ([`figure_colors`], CIEDE2000 >= 20). All data is
+//! clipped to the plotting rectangle before drawing, methods that output
+//! independent points per epoch can be drawn as points
+//! ([`Series::pointwise`]), and [`svg_check::check_svg`] checks a rendered
+//! SVG for data outside its frame, look-alike series and overlapping text.
 //!
 //! ```
 //! use reports::{Band, Cell, LineChart, Report, Section, Series, SeriesStyle, Table};
@@ -52,28 +58,38 @@
 //! ```
 
 mod atomic;
+mod axis;
 mod bar_chart;
 mod base64;
+mod color;
 mod error;
 mod figure;
 mod font;
+mod frame;
 mod html;
 mod legend;
 mod line_chart;
+mod marks;
+mod paint;
 mod render;
 mod report;
 mod style;
+pub mod svg_check;
 mod table;
 mod theme;
 mod trajectory;
 
 pub use atomic::{write_atomic, write_json};
 pub use bar_chart::{BarChart, BarGroup};
+pub use color::{ciede2000, ciede2000_lab, srgb_to_lab, tint, Lab};
 pub use error::{Error, Result};
 pub use figure::{Band, Figure, Format, LegendPosition, RenderedFiles, Series, SeriesStyle, Size};
 pub use html::escape_html;
 pub use line_chart::LineChart;
 pub use report::{Block, Report, ReportFiles, Section};
-pub use style::{is_truth, method_color, normalize_method_name, Rgb};
+pub use style::{
+    figure_colors, is_truth, method_color, normalize_method_name, paper_tint, Rgb, DASH_CUE_ABOVE,
+    MIN_SERIES_DELTA_E, PALETTE, PAPER_TINT,
+};
 pub use table::{relative_diff_pct, Cell, Table, MISSING};
 pub use trajectory::{TrajectoryPlot, EAST_LABEL, NORTH_LABEL};
