@@ -106,6 +106,18 @@ fn reproduce_on_a_reduced_profile_writes_every_table_figure_and_the_html() {
             p.display()
         );
     }
+    // every figure: data inside its plot rectangle, series colours apart (CIEDE2000 >= 20),
+    // no text over another text
+    for p in &pngs {
+        let svg = fs::read_to_string(p.with_extension("svg")).unwrap();
+        let problems = reports::svg_check::check_svg(&svg);
+        assert!(problems.is_empty(), "{}: {problems:?}", p.display());
+    }
+    // the protocols part has the dataset variants as columns
+    let protocols = fs::read_to_string(out.join("tables/protocols.md")).unwrap();
+    for variant in ["(rosbot-reruns)", "(auv-template)"] {
+        assert!(protocols.contains(variant), "protocols.md lacks {variant}");
+    }
     for needed in [
         "rosbot-r2-trajectory.png",
         "auv-t10-depth.png",
@@ -118,6 +130,24 @@ fn reproduce_on_a_reduced_profile_writes_every_table_figure_and_the_html() {
             "missing figure {needed}"
         );
     }
+
+    // rendered at 1400 px in headless Chromium (when installed), no table is wider than the
+    // page: scripts/screenshot-report.sh exits non-zero naming the widest one
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scripts/screenshot-report.sh");
+    let shots = dir.path().join("screenshots");
+    let o = std::process::Command::new("bash")
+        .arg(&script)
+        .arg(&out)
+        .arg(&shots)
+        .output()
+        .unwrap();
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(o.status.success(), "screenshot check: {text}");
+    eprintln!("screenshot check: {}", text.trim());
 
     let html = fs::read_to_string(out.join("index.html")).unwrap();
     assert!(html.starts_with("<!DOCTYPE html>") || html.starts_with("<!doctype html>"));

@@ -44,6 +44,11 @@ pub mod names {
     pub fn is_floor(method: &str) -> bool {
         FLOORS.contains(&method)
     }
+    /// Whether a method outputs one independent position per epoch (a pointwise network),
+    /// so its track is drawn as points rather than a line.
+    pub fn is_pointwise(method: &str) -> bool {
+        method == PIDR || method == MORPI_PINN
+    }
 }
 
 /// The score of one method on one trajectory, with thinned series for figures.

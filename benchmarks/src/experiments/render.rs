@@ -101,16 +101,47 @@ fn method_label(group: &Group, method: &str) -> String {
     }
 }
 
-/// The paper-layout table of one part (robot or AUV): metric x method rows, trajectories,
-/// average and "improvement using PiDR-EKF" columns, ours beside the paper's.
+/// The paper-layout table of one part (robot or AUV) in long form, for the CSV: metric x
+/// method rows, trajectories, average and "improvement using PiDR-EKF" columns, ours beside
+/// the paper's.
 pub fn main_table(title: &str, group: &Group, paper: &MainTable) -> Table {
+    metric_table(title, group, paper, &METRICS, true)
+}
+
+/// The same content as [`main_table`], one table per metric (methods as rows, the unit in the
+/// title), as the report shows it; the notes are on the first.
+pub fn main_tables(title: &str, group: &Group, paper: &MainTable) -> Vec<Table> {
+    METRICS
+        .iter()
+        .enumerate()
+        .map(|(i, m)| {
+            let mut t = metric_table(&format!("{title}: {}", m.1), group, paper, &[*m], false);
+            if i > 0 {
+                t.notes.clear();
+            }
+            t
+        })
+        .collect()
+}
+
+fn metric_table(
+    title: &str,
+    group: &Group,
+    paper: &MainTable,
+    metrics: &[(&str, &str, usize)],
+    metric_column: bool,
+) -> Table {
     let improvement_col = paper.columns.last().cloned().unwrap_or_default();
-    let mut columns = vec!["Metric".to_string(), "Method".to_string()];
+    let mut columns = Vec::new();
+    if metric_column {
+        columns.push("Metric".to_string());
+    }
+    columns.push("Method".to_string());
     columns.extend(group.test.iter().cloned());
     columns.push("Average".into());
     columns.push(improvement_col.clone());
     let mut t = Table::new(title, columns);
-    for (key, label, dec) in METRICS {
+    for &(key, label, dec) in metrics {
         let ekf_avg = mean(
             &group
                 .test
@@ -120,7 +151,11 @@ pub fn main_table(title: &str, group: &Group, paper: &MainTable) -> Table {
         );
         for m in group.methods() {
             let prow = paper_row(&m);
-            let mut row = vec![Cell::text(label), Cell::text(method_label(group, &m))];
+            let mut row = Vec::new();
+            if metric_column {
+                row.push(Cell::text(label));
+            }
+            row.push(Cell::text(method_label(group, &m)));
             let mut ours_vals = Vec::new();
             for tr in &group.test {
                 let ours = group.get(&m, tr).map(|e| metric_of(e, key));
@@ -204,11 +239,17 @@ fn part_figures(mut s: Section, part: &PartResults, group: &Group, dir_prefix: &
         );
         for m in group.methods() {
             if let Some(e) = group.get(&m, tr) {
-                plot = plot.with_series(Series::new(
+                let track = Series::new(
                     &m,
                     e.track.iter().map(|p| p[2]).collect(),
                     e.track.iter().map(|p| p[1]).collect(),
-                ));
+                );
+                // the networks output one independent position per epoch: points, not a line
+                plot = plot.with_series(if names::is_pointwise(&m) {
+                    track.pointwise()
+                } else {
+                    track
+                });
                 let (x, y) = positive(&e.ate);
                 ate = ate.with_series(Series::new(&m, x, y));
             }
@@ -282,32 +323,29 @@ fn bars(
     .with_log_y(true)
     .with_values_shown(false);
     for m in group.methods() {
-        chart = chart.with_group(BarGroup::new(
+        let mut bars = BarGroup::new(
             &m,
             group
                 .test
                 .iter()
                 .map(|tr| group.get(&m, tr).map(|e| e.prmse_m))
                 .collect(),
-        ));
+        );
         if let Some(r) = paper_row(&m) {
-            chart = chart.with_group(
-                BarGroup::new(
-                    format!("{m} (paper)"),
-                    group
-                        .test
-                        .iter()
-                        .map(|tr| paper.value("prmse_m", r, tr))
-                        .collect(),
-                )
-                .with_color(reports::method_color("paper")),
+            bars = bars.with_paper(
+                group
+                    .test
+                    .iter()
+                    .map(|tr| paper.value("prmse_m", r, tr))
+                    .collect(),
             );
         }
+        chart = chart.with_group(bars);
     }
     s.chart(
         chart,
         format!("figures/{dir_prefix}-prmse-bars"),
-        "PRMSE per test trajectory: ours (method colour) beside the paper's (grey).",
+        "PRMSE per test trajectory: ours (method colour) beside the paper's (a lighter tint of the same colour, legend 'paper').",
     )
 }
 
@@ -728,6 +766,9 @@ pub fn write_report(results: &StudyResults, out: &Path) -> Result<()> {
     ));
     let tables_dir = out.join("tables");
     let mut tables: Vec<(String, Table)> = Vec::new();
+    // the main tables: one Markdown file of per-metric tables, one long-form CSV
+    let mut markdown: Vec<(String, String)> = Vec::new();
+    let mut csv_only: Vec<(String, Table)> = Vec::new();
     let verdict = verdict_table(results);
     tables.push(("verdict".into(), verdict.clone()));
     report.push_section(Section::new("Verdict: which methods beat the floors").table(verdict));
@@ -741,9 +782,21 @@ pub fn write_report(results: &StudyResults, out: &Path) -> Result<()> {
                     &paper.auv
                 };
                 if let Some(g) = part.groups.first() {
-                    let t = main_table(&format!("{}: ours beside the paper's", part.title), g, pt);
-                    tables.push((part.part.clone(), t.clone()));
-                    s = s.table(t);
+                    let long =
+                        main_table(&format!("{}: ours beside the paper's", part.title), g, pt);
+                    let per_metric = main_tables(&part.title, g, pt);
+                    markdown.push((
+                        part.part.clone(),
+                        per_metric
+                            .iter()
+                            .map(Table::to_markdown)
+                            .collect::<reports::Result<Vec<_>>>()?
+                            .join("\n"),
+                    ));
+                    csv_only.push((part.part.clone(), long));
+                    for t in per_metric {
+                        s = s.table(t);
+                    }
                     if let Some(c) = consistency_table(&part.title, g) {
                         tables.push((format!("{}-consistency", part.part), c.clone()));
                         s = s.table(c);
@@ -767,7 +820,7 @@ pub fn write_report(results: &StudyResults, out: &Path) -> Result<()> {
                 tables.push(("protocols".into(), t.clone()));
                 s = s.table(t);
                 for (i, g) in part.groups.iter().enumerate() {
-                    if g.name == "robot: unseen path"
+                    if (g.name == "robot: unseen path" || g.name == super::parts::TEMPLATE_GROUP)
                         && part.truth_tracks.keys().any(|k| g.test.contains(k))
                     {
                         s = part_figures(s, part, g, &format!("protocols-{i}"));
@@ -789,6 +842,12 @@ pub fn write_report(results: &StudyResults, out: &Path) -> Result<()> {
         .with_context(|| format!("creating {}", tables_dir.display()))?;
     for (name, t) in &tables {
         t.write_markdown(tables_dir.join(format!("{name}.md")))?;
+        t.write_csv(tables_dir.join(format!("{name}.csv")))?;
+    }
+    for (name, text) in &markdown {
+        reports::write_atomic(tables_dir.join(format!("{name}.md")), text.as_bytes())?;
+    }
+    for (name, t) in &csv_only {
         t.write_csv(tables_dir.join(format!("{name}.csv")))?;
     }
     report
