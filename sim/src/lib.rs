@@ -25,4 +25,6 @@ mod validate;
 
 pub use error::{Error, Result};
 pub use scenario::{Scenario, ScenarioSpec};
-pub use simulate::{simulate, simulate_streams, ImuOutput, ImuStreams, SimulationOutput};
+pub use simulate::{
+    simulate, simulate_recording, simulate_streams, ImuOutput, ImuStreams, SimulationOutput,
+};

@@ -129,7 +129,24 @@ pub fn simulate_streams(
     run: u64,
     streams: ImuStreams,
 ) -> Result<SimulationOutput> {
-    let ideal = ideal_streams(scenario, run, streams)?;
+    simulate_recording(scenario, run, run, streams)
+}
+
+/// The motion of run `motion_run` (its environment draws) recorded with the IMU errors and GT
+/// noise of run `error_run`: the same motion recorded again by another realisation of the
+/// sensors (with `motion_run == error_run` this is [`simulate_streams`]). The output's `run`
+/// is `error_run`.
+///
+/// # Errors
+/// As [`simulate`].
+pub fn simulate_recording(
+    scenario: &Scenario,
+    motion_run: u64,
+    error_run: u64,
+    streams: ImuStreams,
+) -> Result<SimulationOutput> {
+    let run = error_run;
+    let ideal = ideal_streams(scenario, motion_run, streams)?;
     let rate = scenario.imu_rate_hz();
     let seed = scenario.seed();
     let imus = scenario

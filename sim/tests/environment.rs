@@ -199,3 +199,20 @@ fn switching_the_current_off_changes_no_other_draw() {
         assert!((na - nb).norm() < 1e-9, "GT noise at {}", ga.t);
     }
 }
+
+/// A re-recording keeps the motion of one run (its current and speed draws) and takes the
+/// sensor errors and GT noise of another.
+#[test]
+fn a_recording_takes_the_motion_of_one_run_and_the_errors_of_another() {
+    let s = sim::datasets::scenario("auv-t02").expect("built-in");
+    let rec = sim::simulate_recording(&s, 3, 9, sim::ImuStreams::RatesAndIncrements).expect("ok");
+    let (motion, errors) = (simulate(&s, 3).expect("ok"), simulate(&s, 9).expect("ok"));
+    assert_eq!(rec.truth, motion.truth);
+    assert_eq!(rec.run, 9);
+    let k = 12_345;
+    let err = |o: &sim::SimulationOutput| {
+        o.imus[0].rates[k].f_b.vector() - o.imus[0].ideal_rates[k].f_b.vector()
+    };
+    assert!((err(&rec) - err(&errors)).norm() < 1e-12);
+    assert!((err(&rec) - err(&motion)).norm() > 1e-6);
+}

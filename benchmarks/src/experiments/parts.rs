@@ -387,8 +387,9 @@ fn unseen_robot_records(seed: u64) -> Result<Vec<TrajectoryRecord>> {
     Ok(out)
 }
 
-/// AUV training missions re-recorded: the same motion, a fresh error draw (Monte Carlo run
-/// `seed + 1000`), as the paper protocol on the robot (same motion, other IMU).
+/// AUV training missions re-recorded: the same motion (the study run's current and speed
+/// draws), a fresh error and GT-noise draw (Monte Carlo run `seed + 1000`), as the paper
+/// protocol on the robot (same motion, other IMU).
 fn same_motion_auv_records(
     study: &mut Study,
     train: &[TrajectoryRecord],
@@ -400,9 +401,16 @@ fn same_motion_auv_records(
             .trajectory(&r.name)
             .with_context(|| format!("no AUV trajectory {}", r.name))?;
         let scenario = sim::datasets::scenario(&t.scenario)?;
-        out.extend(simulate_records(
+        let recording = sim::simulate_recording(
             &scenario,
+            study.seed,
             study.seed + 1000,
+            sim::ImuStreams::Rates,
+        )
+        .with_context(|| format!("re-recording {}", scenario.name()))?;
+        out.extend(super::data::records_of(
+            &recording,
+            &scenario,
             baselines::metrics::ErrorPlane::Spatial,
             &[(format!("{} (re-recorded)", r.name), t.imu.clone())],
         )?);

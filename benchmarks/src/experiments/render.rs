@@ -185,11 +185,15 @@ fn metric_table(
                 // a difference of percentages is not comparable with the paper's ratio
                 Cell::text(imp.map_or_else(|| "—".to_string(), |v| format!("{v:+.1} pp")))
             } else {
-                Cell::compare(
-                    imp,
-                    prow.and_then(|r| paper.value(key, r, &improvement_col)),
-                    0,
-                )
+                // the paper's improvement beside ours, without a relative difference (a ratio
+                // of two percentages means nothing)
+                let p = prow.and_then(|r| paper.value(key, r, &improvement_col));
+                Cell::text(match (imp, p) {
+                    (Some(v), Some(p)) => format!("{v:+.0} % (paper {p:+.1} %)"),
+                    (Some(v), None) => format!("{v:+.0} %"),
+                    (None, Some(p)) => format!("— (paper {p:+.1} %)"),
+                    (None, None) => "—".to_string(),
+                })
             });
             t.push_row(row);
         }
@@ -204,27 +208,32 @@ fn metric_table(
         .with_note(floor_note)
         .with_note("A cell 'failed: ...' is a run in which the method could not work (MoRPI without periodic peaks, say); its full reason is in the notes below. Averages are shown only for methods scored on every trajectory.")
         .with_note("TDE is PRMSE / D x 100 by the paper's own definition; the paper's TDE column does not always follow it (its robot table gives PiDR on R5 a PRMSE of 0.3 m with a TDE of 18 %), so large TDE differences partly reflect the paper's inconsistency.")
-        .with_note("Improvement using PiDR-EKF: the relative change (row average minus PiDR-EKF's, over the row's) of PRMSE, MATE and FDE in %; for TDE, itself a percentage, the difference in percentage points (pp), without the paper's ratio beside it.")
+        .with_note("Improvement using PiDR-EKF: the relative change (row average minus PiDR-EKF's, over the row's) of PRMSE, MATE and FDE in %, with the paper's printed improvement beside it (no relative difference: a ratio of two percentages means nothing); for TDE, itself a percentage, the difference in percentage points (pp).")
         .with_note("MoRPI-A is compared with the paper's 'MoRPI' row (the accelerometer variant of the original MoRPI); MoRPI-G, EKF-NHC have no paper row. MoRPI-PINN is our re-derivation (its internals are not public).")
 }
 
 fn part_figures(mut s: Section, part: &PartResults, group: &Group, dir_prefix: &str) -> Section {
     // the protocols part mixes platforms: its groups say which one they are
-    let platform = if part.dataset.starts_with("rosbot") || group.name.starts_with("robot") {
+    let platform = if group.name.starts_with("robot") {
         "rosbot"
-    } else {
+    } else if group.name.starts_with("AUV") || !part.dataset.starts_with("rosbot") {
         "auv"
+    } else {
+        "rosbot"
     };
     let plane_label = if platform == "rosbot" {
         "horizontal ATE [m]"
     } else {
         "3D ATE [m]"
     };
+    // the group in the title only when it is short (a split name); protocols are in the caption
+    let context = if group.name.len() <= 16 {
+        format!(" ({})", group.name)
+    } else {
+        String::new()
+    };
     for tr in &group.test {
-        let mut plot = TrajectoryPlot::new(format!(
-            "{platform} {tr}: N-E trajectories ({})",
-            group.name
-        ));
+        let mut plot = TrajectoryPlot::new(format!("{platform} {tr}: N-E trajectories{context}"));
         if let Some(truth) = part.truth_tracks.get(tr) {
             plot = plot.with_series(Series::new(
                 "GT",
@@ -233,7 +242,7 @@ fn part_figures(mut s: Section, part: &PartResults, group: &Group, dir_prefix: &
             ));
         }
         let mut ate = LineChart::new(
-            format!("{platform} {tr}: ATE over time ({})", group.name),
+            format!("{platform} {tr}: ATE over time{context}"),
             "time [s]",
             plane_label,
         );
@@ -262,8 +271,8 @@ fn part_figures(mut s: Section, part: &PartResults, group: &Group, dir_prefix: &
         }
         let slug = slug(tr);
         s = s
-            .chart(plot.with_clip_to_truth_margin(1.6), format!("figures/{dir_prefix}-{slug}-trajectory"), format!("{tr}: GT and every method in the N-E plane (axes limited to the GT extent; clipped series say so)."))
-            .chart(ate.with_log_y(true), format!("figures/{dir_prefix}-{slug}-ate"), format!("{tr}: ATE over time, with the 1-sigma drift of an unaided INS with this IMU (dashed; a linear covariance analysis of the unaided 2D INS (robot) or 3D INS (AUV) along the true path)."));
+            .chart(plot.with_clip_to_truth_margin(1.6), format!("figures/{dir_prefix}-{slug}-trajectory"), format!("{tr} ({}): GT and every method in the N-E plane (axes limited to the GT extent; clipped series say so; the networks' independent per-epoch outputs as points).", group.name))
+            .chart(ate.with_log_y(true), format!("figures/{dir_prefix}-{slug}-ate"), format!("{tr} ({}): ATE over time, with the 1-sigma drift of an unaided INS with this IMU (dashed; a linear covariance analysis of the unaided 2D INS (robot) or 3D INS (AUV) along the true path).", group.name));
         if platform == "auv" {
             if let Some(truth) = part.truth_tracks.get(tr) {
                 let mut depth = LineChart::new(
@@ -530,22 +539,83 @@ fn ablation_table(part: &PartResults, paper: &PaperTables) -> Table {
     t.with_note("Paper: Table 'Ablation and sensitivity analysis'. Same training budget for every variant (the profile's).")
 }
 
+/// The protocols part in long form (every group a column), for the CSV.
 fn protocols_table(part: &PartResults) -> Table {
+    let groups: Vec<&Group> = part.groups.iter().collect();
+    let columns = groups
+        .iter()
+        .map(|g| format!("{} [{}]", g.name, g.test.join(", ")))
+        .collect();
+    protocols_of(part, "Mean PRMSE [m] under each protocol", &groups, columns)
+}
+
+/// The short column header of a protocols group: the platform prefix and the long
+/// explanations (kept in the notes) removed.
+fn short_protocol(name: &str) -> String {
+    let s = name
+        .trim_start_matches("robot: ")
+        .trim_start_matches("AUV: ")
+        .replace(" (test IMU as collocation points)", "")
+        .replace(" (test GT in training)", "");
+    s.replace("(same motion, other IMU)", "(other IMU)")
+}
+
+/// The protocols part as the report shows it: one table per platform, short column headers,
+/// the test trajectories of each column in a note.
+fn protocols_tables(part: &PartResults) -> Vec<Table> {
+    let tables = [("robot", "Robot"), ("AUV", "AUV")]
+        .iter()
+        .filter_map(|(prefix, title)| {
+            let groups: Vec<&Group> = part
+                .groups
+                .iter()
+                .filter(|g| g.name.starts_with(prefix))
+                .collect();
+            if groups.is_empty() {
+                return None;
+            }
+            let columns = groups.iter().map(|g| short_protocol(&g.name)).collect();
+            let t = protocols_of(
+                part,
+                &format!("{title}: mean PRMSE [m] under each protocol and dataset variant"),
+                &groups,
+                columns,
+            );
+            let tests = groups
+                .iter()
+                .map(|g| format!("{}: {}", short_protocol(&g.name), g.test.join(", ")))
+                .collect::<Vec<_>>()
+                .join("; ");
+            Some((t, format!("Test trajectories per column: {tests}.")))
+        })
+        .collect::<Vec<_>>();
+    // the shared notes once, under the last table
+    let n = tables.len();
+    tables
+        .into_iter()
+        .enumerate()
+        .map(|(i, (mut t, tests))| {
+            if i + 1 < n {
+                t.notes.clear();
+            }
+            t.notes.insert(0, tests);
+            t
+        })
+        .collect()
+}
+
+fn protocols_of(part: &PartResults, title: &str, groups: &[&Group], columns: Vec<String>) -> Table {
     let mut methods: Vec<String> = Vec::new();
-    for g in &part.groups {
+    for g in groups {
         for m in g.methods() {
             if !methods.contains(&m) {
                 methods.push(m);
             }
         }
     }
-    let mut columns = vec!["Method".to_string()];
-    columns.extend(
-        part.groups
-            .iter()
-            .map(|g| format!("{} [{}]", g.name, g.test.join(", "))),
-    );
-    let mut t = Table::new("Mean PRMSE [m] under each protocol", columns);
+    let mut header = vec!["Method".to_string()];
+    header.extend(columns);
+    let mut t = Table::new(title, header);
     for m in &methods {
         let label = if names::is_floor(m) {
             format!("{m} (floor)")
@@ -553,7 +623,7 @@ fn protocols_table(part: &PartResults) -> Table {
             m.clone()
         };
         let mut row = vec![Cell::text(label)];
-        for g in &part.groups {
+        for g in groups {
             let failed = g.test.iter().find_map(|tr| failed_cell(g, m, tr));
             row.push(match (mean_prmse(g, m), failed) {
                 (_, Some(cell)) => cell,
@@ -567,7 +637,7 @@ fn protocols_table(part: &PartResults) -> Table {
         "{} (RMS of 1-sigma; covariance analysis along the path)",
         names::INS_REFERENCE
     ))];
-    for g in &part.groups {
+    for g in groups {
         let v: Vec<f64> = g
             .test
             .iter()
@@ -699,7 +769,7 @@ fn verdict_table(results: &StudyResults) -> Table {
         }
     }
     t.with_note("Floors: stay-at-start (the first GT pose held), train-mean (the mean of the training runs' GT at the same time since start: all a map from time alone can know), motion-prior (gyro attitude times the training runs' mean speed). A method that does not beat the best floor has shown nothing the floor does not already know.")
-        .with_note("Why the learned rows differ from the paper: PiDR and MoRPI-PINN map (t, f, w) to an absolute position. Where the test motion is the training motion (the robot's paper protocol, the AUV missions re-recorded) that map can recall positions; on paths it has not seen it has nothing but t, and it lands near the stay-at-start and train-mean floors. On our simulated AUV missions the motion-prior floor is low because every mission of a split flies at nearly one speed through still water: the AUV table measures how well a method recovers that speed (see the README). Where a method fails (MoRPI without periodic peaks) it is not listed.")
+        .with_note("Why the learned rows differ from the paper: PiDR and MoRPI-PINN map (t, f, w) to an absolute position. Where the test motion is the training motion (the robot's paper protocol, the AUV missions re-recorded) or every mission flies one survey pattern (auv-template), that map can recall where the vehicle was at time t; on paths it has not seen (the robot's unseen paths, the AUV's unseen missions) it has nothing but t, and it lands near the stay-at-start and train-mean floors. The simulated AUV missions fly through a water current drawn per run (0-0.3 m/s) at speeds through the water of 0.64-0.90 m/s, so a constant-speed dead reckoner (the motion-prior floor) drifts with the current instead of recovering the track from one speed; the template missions show the data structure the paper's AUV numbers need. Where a method fails (MoRPI without periodic peaks) it is not listed.")
 }
 
 fn slug(s: &str) -> String {
@@ -816,9 +886,19 @@ pub fn write_report(results: &StudyResults, out: &Path) -> Result<()> {
                 s = s.table(t);
             }
             "protocols" => {
-                let t = protocols_table(part);
-                tables.push(("protocols".into(), t.clone()));
-                s = s.table(t);
+                let shown = protocols_tables(part);
+                markdown.push((
+                    "protocols".into(),
+                    shown
+                        .iter()
+                        .map(Table::to_markdown)
+                        .collect::<reports::Result<Vec<_>>>()?
+                        .join("\n"),
+                ));
+                csv_only.push(("protocols".into(), protocols_table(part)));
+                for t in shown {
+                    s = s.table(t);
+                }
                 for (i, g) in part.groups.iter().enumerate() {
                     if (g.name == "robot: unseen path" || g.name == super::parts::TEMPLATE_GROUP)
                         && part.truth_tracks.keys().any(|k| g.test.contains(k))
