@@ -80,6 +80,17 @@ fn below_floor(group: &Group, method: &str) -> bool {
     }
 }
 
+/// An improvement in %, ours with the paper's beside it and no relative difference (a ratio
+/// of two percentages means nothing).
+fn improvement_cell(ours: Option<f64>, paper: Option<f64>) -> Cell {
+    Cell::text(match (ours, paper) {
+        (Some(v), Some(p)) => format!("{v:+.0} % (paper {p:+.1} %)"),
+        (Some(v), None) => format!("{v:+.0} %"),
+        (None, Some(p)) => format!("— (paper {p:+.1} %)"),
+        (None, None) => "—".to_string(),
+    })
+}
+
 /// Marker for a row that does not beat the best floor.
 const BELOW_FLOOR: &str = " (≤ floor)";
 
@@ -187,13 +198,10 @@ fn metric_table(
             } else {
                 // the paper's improvement beside ours, without a relative difference (a ratio
                 // of two percentages means nothing)
-                let p = prow.and_then(|r| paper.value(key, r, &improvement_col));
-                Cell::text(match (imp, p) {
-                    (Some(v), Some(p)) => format!("{v:+.0} % (paper {p:+.1} %)"),
-                    (Some(v), None) => format!("{v:+.0} %"),
-                    (None, Some(p)) => format!("— (paper {p:+.1} %)"),
-                    (None, None) => "—".to_string(),
-                })
+                improvement_cell(
+                    imp,
+                    prow.and_then(|r| paper.value(key, r, &improvement_col)),
+                )
             });
             t.push_row(row);
         }
@@ -483,7 +491,7 @@ fn crossval_table(part: &PartResults, paper: &PaperTables) -> Table {
                     p.and_then(|p| p.pidr_ekf_prmse_m.get(j).copied()),
                     names::PIDR_EKF,
                 ),
-                Cell::compare(imp, p.and_then(|p| p.improvement_pct.get(j).copied()), 0),
+                improvement_cell(imp, p.and_then(|p| p.improvement_pct.get(j).copied())),
                 Cell::text(
                     floor
                         .map(|(f, v)| format!("{v:.2} ({f})"))

@@ -26,7 +26,7 @@
 //! correlation time 10 min, nothing faster than a minute) stands for tidal and wind-driven
 //! changes over a mission; these three numbers are assumed, not measured.
 
-use super::spectral::SpectralProcess;
+use super::spectral::{check_components, SpectralProcess};
 use crate::validate::{in_range, invalid, non_negative, positive};
 use crate::Result;
 use nalgebra::Vector3;
@@ -55,8 +55,6 @@ fn default_components() -> usize {
 
 /// Largest current magnitude a scenario may ask for [m/s] (faster than any ocean current).
 const MAX_CURRENT_MPS: f64 = 5.0;
-/// Largest number of spectral components per axis.
-const MAX_COMPONENTS: usize = 1024;
 
 /// The `[current]` table of a scenario.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -136,13 +134,7 @@ impl CurrentSpec {
             0.0,
             MAX_CURRENT_MPS,
         )?;
-        if self.components == 0 || self.components > MAX_COMPONENTS {
-            return Err(invalid(
-                &f("components"),
-                self.components,
-                &format!("an integer in [1, {MAX_COMPONENTS}]"),
-            ));
-        }
+        check_components(&f("components"), self.components)?;
         Ok(self.clone())
     }
 

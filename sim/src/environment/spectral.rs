@@ -24,8 +24,28 @@
 //! 60 s shortest period, and renormalises the rest). Value and derivatives are analytic.
 //! Draw with the inverse CDF: omega = beta tan(u atan(omega_max / beta)), u uniform on [0, 1).
 
+use crate::validate::invalid;
+use crate::Result;
 use rand::Rng;
 use std::f64::consts::PI;
+
+/// Largest number of spectral components of one process.
+pub const MAX_COMPONENTS: usize = 1024;
+
+/// Checks a component count (1 ..= [`MAX_COMPONENTS`]) for the field `field`.
+///
+/// # Errors
+/// [`crate::Error::InvalidParameter`] naming the field, the value and the allowed range.
+pub fn check_components(field: &str, components: usize) -> Result<usize> {
+    if components == 0 || components > MAX_COMPONENTS {
+        return Err(invalid(
+            field,
+            components,
+            &format!("an integer in [1, {MAX_COMPONENTS}]"),
+        ));
+    }
+    Ok(components)
+}
 
 /// One realisation of the band-limited Gauss-Markov process.
 #[derive(Clone, Debug, PartialEq)]

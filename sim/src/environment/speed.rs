@@ -23,8 +23,8 @@
 //! run it fluctuates by about 1 % over tens of seconds (assumed); a wheeled robot's speed
 //! controller holds its set point to about the same.
 
-use super::spectral::SpectralProcess;
-use crate::validate::{in_range, invalid, positive};
+use super::spectral::{check_components, SpectralProcess};
+use crate::validate::{in_range, positive};
 use crate::Result;
 use rand::Rng;
 use rand_distr::{Distribution, StandardNormal};
@@ -51,8 +51,6 @@ const TRUNCATION_SIGMAS: f64 = 3.0;
 /// Largest relative sigma of the per-run factor and of the fluctuation (3 sigma must leave
 /// the speed positive).
 const MAX_RELATIVE_SIGMA: f64 = 0.3;
-/// Largest number of spectral components.
-const MAX_COMPONENTS: usize = 1024;
 
 /// The `[speed_variation]` table of a scenario.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -109,13 +107,7 @@ impl SpeedVariationSpec {
             &f("fluctuation_shortest_period_s"),
             self.fluctuation_shortest_period_s,
         )?;
-        if self.components == 0 || self.components > MAX_COMPONENTS {
-            return Err(invalid(
-                &f("components"),
-                self.components,
-                &format!("an integer in [1, {MAX_COMPONENTS}]"),
-            ));
-        }
+        check_components(&f("components"), self.components)?;
         Ok(self.clone())
     }
 
