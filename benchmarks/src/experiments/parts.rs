@@ -324,7 +324,7 @@ pub fn ablation(study: &mut Study) -> Result<PartResults> {
                     .join(",")
             )
         } else {
-            format!("PiDR {} {ds}", v.name())
+            format!("{} {ds}", variant_label(v))
         };
         let (model, rec) = study.train(&label, ModelKind::Pidr, &cfg, &train)?;
         part.trainings.push(rec);
