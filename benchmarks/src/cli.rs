@@ -111,7 +111,8 @@ pub struct NavigateArgs {
     /// Method configuration (TOML); defaults are documented per method.
     #[arg(long)]
     pub config: Option<PathBuf>,
-    /// Trained model directory (PiDR, PiDR-EKF, MoRPI-PINN).
+    /// Trained model directory (PiDR, PiDR-EKF, MoRPI-PINN), or a fitted MoRPI gain (morpi-a,
+    /// morpi-g), from `pidr-bench train`.
     #[arg(long)]
     pub model: Option<PathBuf>,
     /// Output CSV (truth schema).
@@ -125,7 +126,8 @@ pub struct NavigateArgs {
 /// Arguments of `evaluate`.
 #[derive(Debug, Args)]
 pub struct EvaluateArgs {
-    /// Estimated trajectory CSV (truth schema).
+    /// Estimated trajectory CSV: `t_s,north_m,east_m,down_m` at least (the truth schema's
+    /// velocity and attitude columns are optional; the metrics use positions only).
     #[arg(long)]
     pub estimate: PathBuf,
     /// Truth or GT CSV (truth schema).
@@ -173,6 +175,12 @@ pub enum TrainMethod {
     /// MoRPI-PINN (planar re-derivation).
     #[value(name = "morpi-pinn")]
     MorpiPinn,
+    /// MoRPI with the lateral specific force: fits and stores the gain.
+    #[value(name = "morpi-a")]
+    MorpiA,
+    /// MoRPI with the yaw rate: fits and stores the gain.
+    #[value(name = "morpi-g")]
+    MorpiG,
 }
 
 /// Arguments of `train`.
@@ -189,7 +197,8 @@ pub struct TrainArgs {
     /// Comma-separated training trajectories (default: the paper's split).
     #[arg(long, value_delimiter = ',')]
     pub train: Vec<String>,
-    /// Training configuration TOML (defaults: the paper's).
+    /// Training configuration TOML (defaults: the paper's); for morpi-a / morpi-g a baselines
+    /// config (its `[morpi-a]` / `[morpi-g]` tables).
     #[arg(long)]
     pub config: Option<PathBuf>,
     /// Master seed.

@@ -570,4 +570,24 @@ fn evaluate_refuses_a_truncated_estimate_and_measures_d_without_gt_noise() {
     let c = partial["coverage"].as_f64().unwrap();
     assert!(c > 0.0 && c < 0.05, "coverage {c}");
     assert_eq!(noisy["coverage"].as_f64(), Some(1.0));
+    // a position-only estimate (t and position columns) scores as the full file does
+    let positions: String = text
+        .lines()
+        .map(|l| l.split(',').take(4).collect::<Vec<_>>().join(",") + "\n")
+        .collect();
+    let pos = write(root.path(), "positions.csv", &positions);
+    let only = json(&["evaluate", "--planar", "--estimate", &pos, "--truth", &gt]);
+    assert_eq!(only["prmse_m"], noisy["prmse_m"]);
+    assert_eq!(only["fde_m"], noisy["fde_m"]);
+    // without a position column it names what is required
+    let no_down: String = text
+        .lines()
+        .map(|l| l.split(',').take(3).collect::<Vec<_>>().join(",") + "\n")
+        .collect();
+    let bad = write(root.path(), "no-down.csv", &no_down);
+    let (ok, err) = run(&["evaluate", "--planar", "--estimate", &bad, "--truth", &gt]);
+    assert!(
+        !ok && err.contains("down_m") && err.contains("t_s,north_m,east_m,down_m"),
+        "{err}"
+    );
 }

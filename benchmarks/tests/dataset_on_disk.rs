@@ -113,3 +113,107 @@ fn a_written_dataset_holds_the_studys_records_and_trains() {
         "{err}"
     );
 }
+
+/// MoRPI from the command line: the gain fitted on one snake run (`train --method morpi-a`)
+/// navigates another (`navigate --model`), and scores far below standing still (on the
+/// snake's 43 m, mostly straight path stay-at-start scores about L / sqrt 3 = 25 m).
+#[test]
+fn morpi_is_fitted_and_navigates_from_the_command_line() {
+    let root = tempfile::tempdir().unwrap();
+    let p = |n: &str| root.path().join(n).display().to_string();
+    for (seed, dir) in [("2", "fit"), ("3", "test")] {
+        let (ok, err) = run(&[
+            "simulate",
+            "--scenario",
+            "snake",
+            "--seed",
+            seed,
+            "--out",
+            &p(dir),
+        ]);
+        assert!(ok, "{err}");
+    }
+    let (ok, err) = run(&[
+        "train",
+        "--method",
+        "morpi-a",
+        "--dataset",
+        &p("fit"),
+        "--out",
+        &p("model"),
+    ]);
+    assert!(ok, "{err}");
+    let fit: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(root.path().join("model/morpi.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(fit["method"], "morpi-a");
+    assert!(fit["gain"].as_f64().unwrap() > 0.0);
+    let imu = format!("{}/imu-dot.csv", p("test"));
+    let gt = format!("{}/gt.csv", p("test"));
+    let (ok, err) = run(&[
+        "navigate",
+        "--method",
+        "morpi-a",
+        "--imu",
+        &imu,
+        "--gt",
+        &gt,
+        "--model",
+        &p("model"),
+        "--out",
+        &p("est.csv"),
+    ]);
+    assert!(ok, "{err}");
+    let out = Command::new(env!("CARGO_BIN_EXE_pidr-bench"))
+        .args([
+            "evaluate",
+            "--planar",
+            "--estimate",
+            &p("est.csv"),
+            "--truth",
+        ])
+        .arg(format!("{}/truth.csv", p("test")))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    let m: serde_json::Value = serde_json::from_str(text.lines().next().unwrap()).unwrap();
+    let prmse = m["prmse_m"].as_f64().unwrap();
+    assert!(
+        prmse < 25.0 / 3.0,
+        "MoRPI-A PRMSE {prmse} m on the held-out snake run"
+    );
+    // the wrong variant's model and no model are refused, naming the way out
+    let (ok, err) = run(&[
+        "navigate",
+        "--method",
+        "morpi-g",
+        "--imu",
+        &imu,
+        "--gt",
+        &gt,
+        "--model",
+        &p("model"),
+        "--out",
+        &p("est2.csv"),
+    ]);
+    assert!(!ok && err.contains("morpi-a fit"), "{err}");
+    let (ok, err) = run(&[
+        "navigate",
+        "--method",
+        "morpi-g",
+        "--imu",
+        &imu,
+        "--gt",
+        &gt,
+        "--out",
+        &p("est3.csv"),
+    ]);
+    assert!(!ok && err.contains("train --method morpi-g"), "{err}");
+    assert!(!root.path().join("est2.csv").exists() && !root.path().join("est3.csv").exists());
+}

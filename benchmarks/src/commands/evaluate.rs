@@ -55,7 +55,8 @@ impl EvaluationReport {
 /// A malformed file (named with its line), an estimate that does not span the reference
 /// (without `--allow-partial`; the message names the uncovered interval) or no time overlap.
 pub fn run(args: EvaluateArgs) -> Result<()> {
-    let est = sim::io::read_poses(&args.estimate)
+    // the metrics look at positions only: velocity and attitude columns are optional
+    let est = sim::io::read_positions(&args.estimate)
         .with_context(|| format!("reading estimate {}", args.estimate.display()))?;
     let truth = sim::io::read_poses(&args.truth)
         .with_context(|| format!("reading truth {}", args.truth.display()))?;

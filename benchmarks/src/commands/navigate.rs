@@ -63,7 +63,26 @@ pub fn run(args: NavigateArgs) -> Result<()> {
             };
             let config = spec.validate()?;
             let method: baselines::Method = cli_name(args.method).parse()?;
-            let mut nav = config.baseline(method, None)?;
+            let gain = match (args.method, &args.model) {
+                (Method::MorpiA | Method::MorpiG, Some(dir)) => {
+                    let fit = crate::commands::train::MorpiFit::load(dir)?;
+                    if fit.method != cli_name(args.method) {
+                        bail!(
+                            "--model {} holds a {} fit, not {}",
+                            dir.display(),
+                            fit.method,
+                            cli_name(args.method)
+                        );
+                    }
+                    Some(fit.gain)
+                }
+                (Method::MorpiA | Method::MorpiG, None) => bail!(
+                    "--method {m} needs --model MODEL_DIR with a gain fitted by `pidr-bench train --method {m} --dataset DATA --out MODEL_DIR`",
+                    m = cli_name(args.method)
+                ),
+                _ => None,
+            };
+            let mut nav = config.baseline(method, gain)?;
             nav.navigate_checked(&imu, &initial)?
         }
         Method::Pidr | Method::PidrEkf | Method::MorpiPinn => {

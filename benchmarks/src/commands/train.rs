@@ -1,5 +1,6 @@
 //! `pidr-bench train`: one network (PiDR or MoRPI-PINN) on a dataset, with a progress bar, a
-//! loss-curve CSV and, for PiDR, the PiDR-EKF measurement noise beside the checkpoint.
+//! loss-curve CSV and, for PiDR, the PiDR-EKF measurement noise beside the checkpoint; or the
+//! gain of MoRPI-A / MoRPI-G fitted on the dataset's training trajectories (`morpi.json`).
 
 use crate::cli::{TrainArgs, TrainMethod};
 use crate::experiments::data::{load_dataset, TrajectoryRecord};
@@ -125,7 +126,10 @@ fn from_dataset_dir(dir: &Path, train: &[String]) -> Result<Vec<TrajectoryData>>
 /// A bad dataset, config or trajectory name (named), or a training failure (NaN loss names the
 /// step).
 pub fn run(args: TrainArgs) -> Result<()> {
+    let morpi = matches!(args.method, TrainMethod::MorpiA | TrainMethod::MorpiG);
     let mut config = match &args.config {
+        // MoRPI reads a baselines config (in fit_morpi)
+        Some(_) if morpi => PidrConfig::paper(),
         Some(p) => PidrConfig::from_toml_str(
             &std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?,
         )
@@ -155,6 +159,9 @@ pub fn run(args: TrainArgs) -> Result<()> {
     let kind = match args.method {
         TrainMethod::Pidr => ModelKind::Pidr,
         TrainMethod::MorpiPinn => ModelKind::MorpiPinn,
+        TrainMethod::MorpiA | TrainMethod::MorpiG => {
+            return fit_morpi(&args, &inputs, &data, platform_of(path, &args.dataset));
+        }
     };
     let bar = if std::io::stderr().is_terminal() {
         ProgressBar::new(config.training.max_epochs as u64)
@@ -208,6 +215,139 @@ pub fn run(args: TrainArgs) -> Result<()> {
         report.elapsed_s,
         1e3 * report.elapsed_s / report.steps.max(1) as f64,
         report.stop,
+        args.out.display()
+    );
+    Ok(())
+}
+
+/// The file a MoRPI fit is stored in.
+pub const MORPI_FILE: &str = "morpi.json";
+
+/// A stored MoRPI fit (`morpi.json`).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MorpiFit {
+    /// Format tag.
+    pub format: String,
+    /// `morpi-a` or `morpi-g`.
+    pub method: String,
+    /// The fitted gain k of the step-length model.
+    pub gain: f64,
+    /// The training trajectories and the GT path length of each \[m\].
+    pub training: Vec<(String, f64)>,
+    /// `horizontal` or `3d`: how the path lengths were measured.
+    pub plane: String,
+}
+
+/// The format tag of [`MorpiFit`].
+pub const MORPI_FORMAT: &str = "pidr-bench-morpi-v1";
+
+impl MorpiFit {
+    /// Reads `dir/morpi.json`.
+    ///
+    /// # Errors
+    /// A missing, unreadable or malformed file, or another format, naming the file.
+    pub fn load(dir: &Path) -> Result<Self> {
+        let path = dir.join(MORPI_FILE);
+        let text = std::fs::read_to_string(&path).with_context(|| {
+            format!(
+                "reading {} (a MoRPI model from `pidr-bench train --method morpi-a|morpi-g`)",
+                path.display()
+            )
+        })?;
+        let fit: Self =
+            serde_json::from_str(&text).with_context(|| format!("parsing {}", path.display()))?;
+        if fit.format != MORPI_FORMAT || !(fit.gain.is_finite() && fit.gain > 0.0) {
+            bail!(
+                "{}: format '{}' with gain {}: expected format {MORPI_FORMAT} and a finite gain > 0",
+                path.display(),
+                fit.format,
+                fit.gain
+            );
+        }
+        Ok(fit)
+    }
+}
+
+/// The platform of a `--dataset` argument: a built-in dataset's, a dataset folder's, or the
+/// AUV's (3D lengths) for a single run folder.
+fn platform_of(path: &Path, name: &str) -> sim::datasets::Platform {
+    if let Ok(ds) = sim::datasets::dataset(name) {
+        return ds.platform;
+    }
+    match crate::dataset_dir::DatasetFile::read(path) {
+        Ok(f) if f.platform == "robot" => sim::datasets::Platform::Robot,
+        _ => sim::datasets::Platform::Auv,
+    }
+}
+
+/// Fits the MoRPI gain on `data` (each trajectory's GT path length, denoised, in the
+/// platform's plane) and stores it with the training list in `args.out`.
+fn fit_morpi(
+    args: &TrainArgs,
+    inputs: &[&Path],
+    data: &[TrajectoryData],
+    platform: sim::datasets::Platform,
+) -> Result<()> {
+    let (method, name) = match args.method {
+        TrainMethod::MorpiA => (baselines::Method::MorpiA, "morpi-a"),
+        _ => (baselines::Method::MorpiG, "morpi-g"),
+    };
+    let spec = match &args.config {
+        Some(p) => baselines::BaselinesSpec::from_toml(
+            &std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?,
+        )
+        .with_context(|| format!("config {}", p.display()))?,
+        None => baselines::BaselinesSpec::default(),
+    };
+    let params = spec
+        .validate()?
+        .morpi_params(method)
+        .with_context(|| format!("{name} is not a MoRPI method"))?;
+    let (plane, plane_name) = match platform {
+        sim::datasets::Platform::Robot => {
+            (baselines::metrics::ErrorPlane::Horizontal, "horizontal")
+        }
+        sim::datasets::Platform::Auv => (baselines::metrics::ErrorPlane::Spatial, "3d"),
+    };
+    let lengths: Vec<f64> = data
+        .iter()
+        .map(|d| baselines::metrics::path_length_denoised(&d.gt, plane))
+        .collect();
+    let pairs: Vec<(&[nav::ImuSample], f64)> = data
+        .iter()
+        .zip(&lengths)
+        .map(|(d, l)| (d.imu.as_slice(), *l))
+        .collect();
+    let fit = baselines::morpi::MorpiCalibration::fit_with_lengths(&params, &pairs)
+        .with_context(|| format!("fitting {name} on {}", args.dataset))?;
+    let stored = MorpiFit {
+        format: MORPI_FORMAT.into(),
+        method: name.into(),
+        gain: fit.gain,
+        training: data.iter().map(|d| d.name.clone()).zip(lengths).collect(),
+        plane: plane_name.into(),
+    };
+    let dir = OutputDir::claim(
+        &args.out,
+        "train",
+        Reuse::Replace { force: args.force },
+        inputs,
+    )?;
+    let staging = dir.staging()?.to_path_buf();
+    crate::atomic::write_file(
+        &staging.join(MORPI_FILE),
+        (serde_json::to_string_pretty(&stored)? + "\n").as_bytes(),
+    )?;
+    let mut details = serde_json::Map::new();
+    details.insert("method".into(), name.into());
+    details.insert("dataset".into(), args.dataset.clone().into());
+    details.insert("crate_version".into(), env!("CARGO_PKG_VERSION").into());
+    dir.commit(details)?;
+    eprintln!(
+        "fitted {name} on {} trajectories: gain {:.6}; model in {}",
+        data.len(),
+        fit.gain,
         args.out.display()
     );
     Ok(())

@@ -17,7 +17,7 @@ mod read;
 mod run;
 mod write;
 
-pub use read::{read_imu, read_increments, read_poses};
+pub use read::{read_imu, read_increments, read_poses, read_positions};
 pub use run::{write_run, Manifest};
 pub use write::{write_imu, write_increments, write_poses};
 

@@ -138,6 +138,34 @@ pub fn read_poses(path: &Path) -> Result<Trajectory> {
         .collect())
 }
 
+/// Reads a position-only estimate: `t_s,north_m,east_m,down_m` are required; the velocity and
+/// attitude columns of [`read_poses`] are used when all six are present, else velocity is zero
+/// and attitude the identity (what the metrics do not look at). A method that outputs positions
+/// only can be scored this way.
+///
+/// # Errors
+/// As [`read_poses`] (the required columns named).
+pub fn read_positions(path: &Path) -> Result<Trajectory> {
+    let (rows, full) = read_table(path, &POSE_COLUMNS[..4], &POSE_COLUMNS[4..])?;
+    Ok(rows
+        .into_iter()
+        .map(|r| {
+            let (v, e) = if full {
+                (Vec3::new(r[4], r[5], r[6]), Euler::new(r[7], r[8], r[9]))
+            } else {
+                (Vec3::new(0.0, 0.0, 0.0), Euler::new(0.0, 0.0, 0.0))
+            };
+            PoseSample {
+                t: r[0],
+                p_n: Vec3::new(r[1], r[2], r[3]),
+                v_n: v,
+                c_b_n: e.to_rotation(),
+                geodetic: None,
+            }
+        })
+        .collect())
+}
+
 /// Reads an IMU rate file.
 ///
 /// # Errors
