@@ -217,3 +217,79 @@ fn morpi_is_fitted_and_navigates_from_the_command_line() {
     assert!(!ok && err.contains("train --method morpi-g"), "{err}");
     assert!(!root.path().join("est2.csv").exists() && !root.path().join("est3.csv").exists());
 }
+
+/// The 2D INS run by the command line on an exported trajectory (`simulate --dataset`,
+/// `navigate`, `evaluate` against the noise-free truth at the GT epochs, the study's reference)
+/// gives the report's cell to every printed digit (2 decimals).
+#[test]
+fn the_ins_on_an_exported_trajectory_reproduces_the_report_cell() {
+    let root = tempfile::tempdir().unwrap();
+    let d = root.path().join("rosbot");
+    let d_s = d.display().to_string();
+    let (ok, err) = run(&[
+        "simulate",
+        "--dataset",
+        "rosbot",
+        "--seed",
+        "1",
+        "--out",
+        &d_s,
+    ]);
+    assert!(ok, "{err}");
+    let file = DatasetFile::read(&d).unwrap();
+    let t = file.trajectory("R2").unwrap();
+    let dir = d.join(&t.dir);
+    // the reference of the study's cells: the noise-free truth at the GT epochs
+    let truth = sim::io::read_poses(&dir.join("truth.csv")).unwrap();
+    let gt = sim::io::read_poses(&dir.join("gt.csv")).unwrap();
+    let at_gt = benchmarks::experiments::data::truth_at_epochs(&truth, &gt);
+    let reference = root.path().join("truth-at-gt.csv");
+    sim::io::write_poses(&reference, &at_gt, false).unwrap();
+    let est = root.path().join("ins.csv").display().to_string();
+    let (ok, err) = run(&[
+        "navigate",
+        "--method",
+        "ins-2d",
+        "--imu",
+        &d.join(&t.imu_file).display().to_string(),
+        "--gt",
+        &dir.join("gt.csv").display().to_string(),
+        "--out",
+        &est,
+    ]);
+    assert!(ok, "{err}");
+    let out = Command::new(env!("CARGO_BIN_EXE_pidr-bench"))
+        .args(["evaluate", "--planar", "--estimate", &est, "--truth"])
+        .arg(&reference)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    let cli: serde_json::Value = serde_json::from_str(text.lines().next().unwrap()).unwrap();
+    // the report's cell, computed as `reproduce` computes it
+    let records = benchmarks::experiments::data::load_dataset("rosbot", 1).unwrap();
+    let cell = benchmarks::experiments::methods::run_baseline(
+        &baselines::BaselinesConfig::default(),
+        baselines::Method::Ins2d,
+        "2D INS",
+        None,
+        &records["R2"],
+    )
+    .unwrap();
+    for (key, ours) in [
+        ("prmse_m", cell.prmse_m),
+        ("mate_m", cell.mate_m),
+        ("fde_m", cell.fde_m),
+    ] {
+        let exported = cli[key].as_f64().unwrap();
+        assert_eq!(
+            format!("{exported:.2}"),
+            format!("{ours:.2}"),
+            "{key}: {exported} vs {ours}"
+        );
+    }
+}

@@ -82,3 +82,56 @@ fn bad_study_sweep_spec_names_the_field() {
     );
     assert!(msg.contains("magic"), "{msg}");
 }
+
+/// A finished sweep renders as a report (`report --results SWEEP_DIR`): summary tables per
+/// metric with every method, the curves, and the sweep's runs copied under `results/`, so the
+/// report re-renders to the same summary. A sweep over the current on the AUV keeps the 3D INS
+/// where it is (its error is the IMU's) and moves the motion-prior floor.
+#[test]
+fn a_sweep_renders_as_a_report_that_renders_again() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = dir.path().join("s.toml");
+    fs::write(
+        &spec,
+        "name = \"current\"\nbase = \"auv\"\nmethods = [\"ins\", \"motion-prior\"]\nseeds = 1\nmaster_seed = 3\ncommon_random_numbers = true\n[grid]\ncurrent_mps = [0.0, 0.4]\n",
+    )
+    .unwrap();
+    let sw = dir.path().join("sweep");
+    sweep_cmd::run(args(&spec, sw.clone(), 2, None)).unwrap();
+    let report = dir.path().join("report");
+    let report_args = |results: PathBuf, out: PathBuf| benchmarks::cli::ReportArgs {
+        results,
+        out,
+        force: false,
+    };
+    benchmarks::commands::reproduce::report(report_args(sw.clone(), report.clone())).unwrap();
+    let md = fs::read_to_string(report.join("report.md")).unwrap();
+    for needed in [
+        "prmse_m",
+        "current_mps=0.4",
+        "motion-prior",
+        "ins",
+        "figures/prmse_m-vs-current_mps",
+    ] {
+        assert!(md.contains(needed), "report.md lacks {needed}");
+    }
+    assert!(report.join("figures/prmse_m-vs-current_mps.svg").is_file());
+    assert!(report.join("results/sweep.json").is_file());
+    let again = dir.path().join("again");
+    benchmarks::commands::reproduce::report(report_args(report.clone(), again.clone())).unwrap();
+    assert_eq!(
+        fs::read(report.join("summary.csv")).unwrap(),
+        fs::read(again.join("summary.csv")).unwrap()
+    );
+    // the physics of the sweep: the INS does not see the current, the motion prior drifts with it
+    let summary = fs::read_to_string(sw.join("summary.csv")).unwrap();
+    let mean = |method: &str, c: &str| -> f64 {
+        let line = summary
+            .lines()
+            .find(|l| l.contains(&format!(",{c},{method},prmse_m,")))
+            .unwrap_or_else(|| panic!("no {method} at {c}:\n{summary}"));
+        line.split(',').nth(6).unwrap().parse().unwrap()
+    };
+    assert!((mean("ins", "0.4") / mean("ins", "0") - 1.0).abs() < 1e-3);
+    assert!(mean("motion-prior", "0.4") > 2.0 * mean("motion-prior", "0"));
+}

@@ -6,6 +6,7 @@ pub mod navigate;
 pub mod reproduce;
 pub mod simulate;
 pub mod sweep_cmd;
+pub mod sweep_report;
 pub mod train;
 
 use crate::cli::{Cli, Command};

@@ -176,6 +176,9 @@ fn load_stored(path: &Path, profile_sha: &str, seed: u64) -> Option<PartResults>
 pub fn report(args: ReportArgs) -> Result<()> {
     let reuse = Reuse::Replace { force: args.force };
     crate::output::check_dir(&args.out, "report", reuse, &[&args.results])?;
+    if let Some(dir) = super::sweep_report::sweep_dir(&args.results) {
+        return super::sweep_report::report(&args, &dir);
+    }
     let candidates = [
         args.results.join("results").join("study.json"),
         args.results.join("study.json"),

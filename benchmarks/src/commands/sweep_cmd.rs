@@ -310,6 +310,19 @@ pub fn write_figures(
     params: Vec<String>,
     out: &std::path::Path,
 ) -> Result<()> {
+    for (stem, chart) in sweep_charts(summary, params) {
+        chart.save(out.join("figures").join(stem))?;
+    }
+    Ok(())
+}
+
+/// The sweep curves of [`write_figures`]: (file stem `<metric>-vs-<param>`, chart) for every
+/// metric and numeric grid parameter with at least one positive mean.
+pub fn sweep_charts(
+    summary: &[sweep::SummaryRow],
+    params: Vec<String>,
+) -> Vec<(String, reports::LineChart)> {
+    let mut out = Vec::new();
     for p in params {
         let Ok(curves) = sweep::curves(summary, &p) else {
             continue;
@@ -370,11 +383,11 @@ pub fn write_figures(
                 any = true;
             }
             if any {
-                chart.save(out.join("figures").join(format!("{metric}-vs-{p}")))?;
+                out.push((format!("{metric}-vs-{p}"), chart));
             }
         }
     }
-    Ok(())
+    out
 }
 
 /// Runs `merge`.
