@@ -33,8 +33,40 @@ pub enum Command {
     Sweep(SweepArgs),
     /// Merge the outputs of sharded sweeps.
     Merge(MergeArgs),
-    /// Re-render a report from stored results without recomputing.
+    /// Re-render a report from stored results without recomputing (a study, a benchmark or a
+    /// sweep).
     Report(ReportArgs),
+    /// Benchmark methods on a dataset folder (`dataset.toml`): train and fit on its training
+    /// split, score on its test split beside the floors, write tables, figures and a report.
+    Benchmark(BenchmarkArgs),
+}
+
+/// Arguments of `benchmark`.
+#[derive(Debug, Args)]
+pub struct BenchmarkArgs {
+    /// Dataset folder with `dataset.toml` (from `simulate --dataset`, or a recording in the
+    /// same layout).
+    #[arg(long)]
+    pub dataset: PathBuf,
+    /// Comma-separated method ids: ins, morpi-a, morpi-g, ekf-nhc, morpi-pinn, pidr, pidr-ekf
+    /// (default: all; the floors always run).
+    #[arg(long, value_delimiter = ',')]
+    pub methods: Vec<String>,
+    /// Split name in `dataset.toml` (default: the first).
+    #[arg(long)]
+    pub split: Option<String>,
+    /// Profile: `quick`, `paper`, or a path to a profile TOML (training and baselines settings).
+    #[arg(long, default_value = "quick")]
+    pub profile: String,
+    /// Training seed.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Output report directory: new, empty, or an earlier `benchmark` output (with --force).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Replace an earlier output of this command (only the files its manifest lists).
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Arguments of `simulate`.

@@ -117,6 +117,18 @@ impl DatasetFile {
         Ok(file)
     }
 
+    /// The platform.
+    ///
+    /// # Errors
+    /// A platform other than `robot` or `auv`.
+    pub fn platform(&self) -> Result<sim::datasets::Platform> {
+        match self.platform.as_str() {
+            "robot" => Ok(sim::datasets::Platform::Robot),
+            "auv" => Ok(sim::datasets::Platform::Auv),
+            other => bail!("platform = '{other}': allowed values are robot, auv"),
+        }
+    }
+
     /// The trajectory called `name`.
     pub fn trajectory(&self, name: &str) -> Option<&TrajectoryEntry> {
         self.trajectories.iter().find(|t| t.name == name)

@@ -293,3 +293,74 @@ fn the_ins_on_an_exported_trajectory_reproduces_the_report_cell() {
         );
     }
 }
+
+/// `benchmark` on an exported dataset: the floors beside the chosen methods, the same numbers
+/// as `reproduce` computes on the same data, a verdict, a re-renderable report; an unknown
+/// method is named with the list, and nothing is written.
+#[test]
+fn benchmark_scores_a_dataset_folder_beside_the_floors() {
+    let root = tempfile::tempdir().unwrap();
+    let p = |n: &str| root.path().join(n).display().to_string();
+    let (ok, err) = run(&["simulate", "--dataset", "rosbot", "--out", &p("ds")]);
+    assert!(ok, "{err}");
+    let (ok, err) = run(&[
+        "benchmark",
+        "--dataset",
+        &p("ds"),
+        "--methods",
+        "ins,ekf-nhc",
+        "--out",
+        &p("bench"),
+    ]);
+    assert!(ok, "{err}");
+    let md = std::fs::read_to_string(root.path().join("bench/tables/benchmark.md")).unwrap();
+    for needed in [
+        "stay-at-start (floor)",
+        "train-mean (floor)",
+        "motion-prior (floor)",
+        "2D INS",
+        "EKF-NHC",
+    ] {
+        assert!(md.contains(needed), "benchmark.md lacks {needed}:\n{md}");
+    }
+    assert!(
+        !md.contains("| PiDR") && !md.contains("paper") && !md.contains("Improvement"),
+        "{md}"
+    );
+    let records = benchmarks::experiments::data::load_dataset("rosbot", 1).unwrap();
+    let ins = benchmarks::experiments::methods::run_baseline(
+        &baselines::BaselinesConfig::default(),
+        baselines::Method::Ins2d,
+        "2D INS",
+        None,
+        &records["R3"],
+    )
+    .unwrap();
+    let row = md.lines().find(|l| l.starts_with("| 2D INS")).unwrap();
+    assert!(
+        row.contains(&format!("{:.2}", ins.prmse_m)),
+        "{row} lacks {:.2}",
+        ins.prmse_m
+    );
+    assert!(root.path().join("bench/tables/verdict.md").is_file());
+    let (ok, err) = run(&["report", "--results", &p("bench"), "--out", &p("again")]);
+    assert!(ok, "{err}");
+    assert_eq!(
+        std::fs::read(root.path().join("bench/tables/benchmark.csv")).unwrap(),
+        std::fs::read(root.path().join("again/tables/benchmark.csv")).unwrap()
+    );
+    let (ok, err) = run(&[
+        "benchmark",
+        "--dataset",
+        &p("ds"),
+        "--methods",
+        "ins,pdir",
+        "--out",
+        &p("bad"),
+    ]);
+    assert!(
+        !ok && err.contains("unknown method 'pdir'") && err.contains("pidr-ekf"),
+        "{err}"
+    );
+    assert!(!root.path().join("bad").exists());
+}

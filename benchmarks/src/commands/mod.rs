@@ -1,5 +1,6 @@
 //! One function per subcommand; [`run`] dispatches.
 
+pub mod benchmark;
 pub mod evaluate;
 pub mod export;
 pub mod navigate;
@@ -27,5 +28,6 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Sweep(a) => sweep_cmd::run(a),
         Command::Train(a) => train::run(a),
         Command::Merge(a) => sweep_cmd::merge(a),
+        Command::Benchmark(a) => benchmark::run(a),
     }
 }

@@ -210,7 +210,11 @@ pub fn report(args: ReportArgs) -> Result<()> {
     let staging = out.staging()?.to_path_buf();
     // the results travel with the report, so that it can itself be re-rendered
     crate::atomic::write_file(&staging.join("results").join("study.json"), text.as_bytes())?;
-    render::write_report(&results, &staging)?;
+    if results.part("benchmark").is_some() {
+        render::write_benchmark_report(&results, &staging)?;
+    } else {
+        render::write_report(&results, &staging)?;
+    }
     let mut details = serde_json::Map::new();
     details.insert("crate_version".into(), env!("CARGO_PKG_VERSION").into());
     details.insert("results".into(), path.display().to_string().into());

@@ -57,9 +57,17 @@ impl TrajectoryRecord {
 /// The error plane the paper uses for a dataset's platform: horizontal for the robot, 3D for
 /// the AUV (a name that is not a built-in dataset is taken as an AUV one).
 pub fn plane_of(dataset: &str) -> ErrorPlane {
-    match sim::datasets::dataset(dataset).map(|d| d.platform) {
-        Ok(sim::datasets::Platform::Robot) => ErrorPlane::Horizontal,
-        _ => ErrorPlane::Spatial,
+    match sim::datasets::dataset(dataset) {
+        Ok(d) => plane_of_platform(d.platform),
+        Err(_) => ErrorPlane::Spatial,
+    }
+}
+
+/// The error plane of a platform: horizontal for the robot, 3D for the AUV.
+pub fn plane_of_platform(platform: sim::datasets::Platform) -> ErrorPlane {
+    match platform {
+        sim::datasets::Platform::Robot => ErrorPlane::Horizontal,
+        sim::datasets::Platform::Auv => ErrorPlane::Spatial,
     }
 }
 

@@ -4,15 +4,17 @@
 //! |---|---|
 //! | [`profile`] | quick / paper profiles (data files) |
 //! | [`data`] | simulate the built-in datasets, cut them into trajectories |
+//! | [`disk`] | trajectories of a dataset folder on disk (`pidr-bench benchmark`) |
 //! | [`methods`] | run every method on a trajectory and score it |
 //! | [`reference`](mod@reference) | unaided-INS drift reference curves (linear covariance analysis along the true path) |
 //! | [`study`] | shared context: datasets and trained models, computed once |
-//! | [`parts`] | the five parts: rosbot, auv, crossval, ablation, protocols |
+//! | [`parts`] | the five parts: rosbot, auv, crossval, ablation, protocols; and the benchmark of a dataset folder |
 //! | [`results`] | the stored results (`results/study.json`) |
 //! | [`paper`] | the paper's published numbers |
 //! | [`render`] | tables, figures and the report from stored results |
 
 pub mod data;
+pub mod disk;
 pub mod methods;
 pub mod paper;
 pub mod parts;

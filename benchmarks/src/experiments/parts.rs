@@ -80,6 +80,33 @@ fn evaluate_split(
     ins: (Method, &str),
     with_ekf_nhc: bool,
 ) -> Result<Group> {
+    evaluate_methods(
+        study,
+        part,
+        dataset,
+        group_name,
+        train,
+        test,
+        ins,
+        with_ekf_nhc,
+        &|_| true,
+    )
+}
+
+/// As [`evaluate_split`], running only the methods (display names) `wanted` accepts; the
+/// floors always run.
+#[allow(clippy::too_many_arguments)]
+fn evaluate_methods(
+    study: &mut Study,
+    part: &mut PartResults,
+    dataset: &str,
+    group_name: &str,
+    train: &[TrajectoryRecord],
+    test: &[TrajectoryRecord],
+    ins: (Method, &str),
+    with_ekf_nhc: bool,
+    wanted: &dyn Fn(&str) -> bool,
+) -> Result<Group> {
     let cfg = study.profile.baselines;
     let mut g = Group::new(group_name, names_of(train), names_of(test));
     push_floors(&mut g, &mut part.notes, train, test);
@@ -89,16 +116,19 @@ fn evaluate_split(
         (Method::MorpiG, names::MORPI_G),
     ]
     .into_iter()
+    .filter(|(_, n)| wanted(n))
     .map(|(m, n)| (m, n, calibrate_morpi(&cfg, m, &train_refs).map(|c| c.gain)))
     .collect();
     for rec in test {
-        push(
-            &mut g,
-            &mut part.notes,
-            ins.1,
-            &rec.name,
-            run_baseline(&cfg, ins.0, ins.1, None, rec),
-        );
+        if wanted(ins.1) {
+            push(
+                &mut g,
+                &mut part.notes,
+                ins.1,
+                &rec.name,
+                run_baseline(&cfg, ins.0, ins.1, None, rec),
+            );
+        }
         for (m, n, gain) in &gains {
             let r = match gain {
                 Ok(k) => run_baseline(&cfg, *m, n, Some(*k), rec),
@@ -107,7 +137,7 @@ fn evaluate_split(
             };
             push(&mut g, &mut part.notes, n, &rec.name, r);
         }
-        if with_ekf_nhc {
+        if with_ekf_nhc && wanted(names::EKF_NHC) {
             push(
                 &mut g,
                 &mut part.notes,
@@ -117,37 +147,47 @@ fn evaluate_split(
             );
         }
     }
-    let label = format!("MoRPI-PINN {dataset} [{}]", g.train.join(","));
-    let mp = study.profile.morpi_pinn.clone();
-    let (pinn, rec_pinn) = study.train(&label, ModelKind::MorpiPinn, &mp, train)?;
-    part.trainings.push(rec_pinn);
-    let label = format!("PiDR {dataset} [{}]", g.train.join(","));
-    let pc = study.profile.pidr.clone();
-    let (model, rec_pidr) = study.train(&label, ModelKind::Pidr, &pc, train)?;
-    part.trainings.push(rec_pidr);
-    let noise = crate::learned::pidr_ekf_noise(&model, train);
-    for rec in test {
-        push(
-            &mut g,
-            &mut part.notes,
-            names::MORPI_PINN,
-            &rec.name,
-            run_model(&pinn, names::MORPI_PINN, rec),
-        );
-        push(
-            &mut g,
-            &mut part.notes,
-            names::PIDR,
-            &rec.name,
-            run_model(&model, names::PIDR, rec),
-        );
-        push(
-            &mut g,
-            &mut part.notes,
-            names::PIDR_EKF,
-            &rec.name,
-            crate::learned::run_pidr_ekf(&model, &study.profile.pidr_ekf, &noise, rec),
-        );
+    if wanted(names::MORPI_PINN) {
+        let label = format!("MoRPI-PINN {dataset} [{}]", g.train.join(","));
+        let mp = study.profile.morpi_pinn.clone();
+        let (pinn, rec_pinn) = study.train(&label, ModelKind::MorpiPinn, &mp, train)?;
+        part.trainings.push(rec_pinn);
+        for rec in test {
+            push(
+                &mut g,
+                &mut part.notes,
+                names::MORPI_PINN,
+                &rec.name,
+                run_model(&pinn, names::MORPI_PINN, rec),
+            );
+        }
+    }
+    if wanted(names::PIDR) || wanted(names::PIDR_EKF) {
+        let label = format!("PiDR {dataset} [{}]", g.train.join(","));
+        let pc = study.profile.pidr.clone();
+        let (model, rec_pidr) = study.train(&label, ModelKind::Pidr, &pc, train)?;
+        part.trainings.push(rec_pidr);
+        let noise = crate::learned::pidr_ekf_noise(&model, train);
+        for rec in test {
+            if wanted(names::PIDR) {
+                push(
+                    &mut g,
+                    &mut part.notes,
+                    names::PIDR,
+                    &rec.name,
+                    run_model(&model, names::PIDR, rec),
+                );
+            }
+            if wanted(names::PIDR_EKF) {
+                push(
+                    &mut g,
+                    &mut part.notes,
+                    names::PIDR_EKF,
+                    &rec.name,
+                    crate::learned::run_pidr_ekf(&model, &study.profile.pidr_ekf, &noise, rec),
+                );
+            }
+        }
     }
     Ok(g)
 }
@@ -593,4 +633,79 @@ fn exposed_split(
         );
     }
     Ok(g)
+}
+
+/// The methods `benchmark` can run, by command-line id, with their display names; the floors
+/// always run beside them.
+pub const BENCHMARK_METHODS: [(&str, &str); 7] = [
+    (
+        "ins",
+        "the platform's INS (2D INS on a robot, 3D INS on an AUV)",
+    ),
+    ("morpi-a", names::MORPI_A),
+    ("morpi-g", names::MORPI_G),
+    ("ekf-nhc", names::EKF_NHC),
+    ("morpi-pinn", names::MORPI_PINN),
+    ("pidr", names::PIDR),
+    ("pidr-ekf", names::PIDR_EKF),
+];
+
+/// A dataset folder benchmarked: the chosen methods trained or fitted on `train`, scored on
+/// `test` beside the floors (part `benchmark`). EKF-NHC runs on robot data only, as in the
+/// study.
+///
+/// # Errors
+/// An unknown method id (the message lists them), training failures.
+pub fn benchmark(
+    study: &mut Study,
+    label: &str,
+    platform: sim::datasets::Platform,
+    split: &str,
+    train: &[TrajectoryRecord],
+    test: &[TrajectoryRecord],
+    methods: &[String],
+) -> Result<PartResults> {
+    let start = Instant::now();
+    for m in methods {
+        if !BENCHMARK_METHODS.iter().any(|(id, _)| id == m) {
+            anyhow::bail!(
+                "unknown method '{m}'; methods: {}",
+                BENCHMARK_METHODS
+                    .iter()
+                    .map(|(id, _)| *id)
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+        }
+    }
+    let robot = platform == sim::datasets::Platform::Robot;
+    let ins = if robot {
+        (Method::Ins2d, names::INS_2D)
+    } else {
+        (Method::Ins3d, names::INS_3D)
+    };
+    let all = methods.is_empty();
+    let ids: Vec<String> = methods.to_vec();
+    let wanted = move |display: &str| -> bool {
+        all || BENCHMARK_METHODS.iter().any(|(id, d)| {
+            ids.iter().any(|m| m == id) && (*d == display || (*id == "ins" && display == ins.1))
+        })
+    };
+    let mut part = new_part("benchmark", &format!("Benchmark of {label}"), label);
+    for r in test {
+        part.truth_tracks
+            .entry(r.name.clone())
+            .or_insert_with(|| track_of(&r.truth));
+        if r.drift != baselines::drift::DriftInputs::default() {
+            if let Ok(c) = reference_curve(r) {
+                part.reference_curves.entry(r.name.clone()).or_insert(c);
+            }
+        }
+    }
+    let g = evaluate_methods(
+        study, &mut part, label, split, train, test, ins, robot, &wanted,
+    )?;
+    part.groups.push(g);
+    part.wall_s = start.elapsed().as_secs_f64();
+    Ok(part)
 }

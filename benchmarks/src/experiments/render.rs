@@ -150,7 +150,11 @@ fn metric_table(
     columns.push("Method".to_string());
     columns.extend(group.test.iter().cloned());
     columns.push("Average".into());
-    columns.push(improvement_col.clone());
+    // the improvement column only where PiDR-EKF ran (a benchmark may leave it out)
+    let with_improvement = group.methods().iter().any(|m| m == names::PIDR_EKF);
+    if with_improvement {
+        columns.push(improvement_col.clone());
+    }
     let mut t = Table::new(title, columns);
     for &(key, label, dec) in metrics {
         let ekf_avg = mean(
@@ -192,6 +196,10 @@ fn metric_table(
                 (Some(a), Some(k)) if m != names::PIDR_EKF && a > 0.0 => Some((a - k) / a * 100.0),
                 _ => None,
             };
+            if !with_improvement {
+                t.push_row(row);
+                continue;
+            }
             row.push(if key == "tde_pct" {
                 // a difference of percentages is not comparable with the paper's ratio
                 Cell::text(imp.map_or_else(|| "—".to_string(), |v| format!("{v:+.1} pp")))
@@ -212,6 +220,18 @@ fn metric_table(
         ),
         None => "Floors: none could be scored on every test trajectory.".to_string(),
     };
+    if paper.label.is_empty() {
+        // a user's dataset: no paper to compare with
+        let t = t
+            .with_note("Each cell: ours, against the noise-free truth at every GT epoch where the dataset has a truth, else against its GT.")
+            .with_note(floor_note)
+            .with_note("A cell 'failed: ...' is a run in which the method could not work (MoRPI without periodic peaks, say); its full reason is in the notes below. Averages are shown only for methods scored on every trajectory.");
+        return if with_improvement {
+            t.with_note("Improvement using PiDR-EKF: the relative change (row average minus PiDR-EKF's, over the row's) of PRMSE, MATE and FDE in %; for TDE, itself a percentage, the difference in percentage points (pp).")
+        } else {
+            t
+        };
+    }
     t.with_note("Each cell: ours (paper value, relative difference). Ours: noise-free truth at every GT epoch; paper: its GT.")
         .with_note(floor_note)
         .with_note("A cell 'failed: ...' is a run in which the method could not work (MoRPI without periodic peaks, say); its full reason is in the notes below. Averages are shown only for methods scored on every trajectory.")
@@ -938,6 +958,122 @@ pub fn write_report(results: &StudyResults, out: &Path) -> Result<()> {
     for (name, t) in &csv_only {
         t.write_csv(tables_dir.join(format!("{name}.csv")))?;
     }
+    report
+        .write(out)
+        .with_context(|| format!("writing the report into {}", out.display()))?;
+    Ok(())
+}
+
+/// A paper table with no values: the benchmark of a user's dataset has no paper to compare
+/// with, so its cells show ours alone.
+fn no_paper() -> MainTable {
+    MainTable {
+        label: String::new(),
+        caption: String::new(),
+        columns: vec!["Improvement [%] using PiDR-EKF".into()],
+        prmse_m: Default::default(),
+        mate_m: Default::default(),
+        fde_m: Default::default(),
+        tde_pct: Default::default(),
+    }
+}
+
+/// The report of `pidr-bench benchmark` (part `benchmark`): a verdict (best floor, the methods
+/// that beat it), one table per metric with the floors, filter consistency, the figures,
+/// the training cost and loss curves, and the methods that could not run.
+///
+/// # Errors
+/// No benchmark part in `results`, rendering or I/O failures.
+pub fn write_benchmark_report(results: &StudyResults, out: &Path) -> Result<()> {
+    let part = results
+        .part("benchmark")
+        .context("the results hold no benchmark part")?;
+    let group = part.groups.first().context("the benchmark has no group")?;
+    let paper = PaperTables::load()?;
+    let budget = training_budget(results);
+    let mut report = Report::new(format!("pidr-bench: {}", part.title)).with_intro(format!(
+        "Dataset `{}`, split `{}`: trained or fitted on {}, scored on {}. Profile `{}` ({budget}), seed {}, \
+         pidr-bench {} (wall time {:.0} s). Every table carries the floors (stay-at-start, train-mean, motion-prior): \
+         a method's number means something only beside them.",
+        part.dataset,
+        group.name,
+        group.train.join(", "),
+        group.test.join(", "),
+        results.profile,
+        results.seed,
+        results.crate_version,
+        results.wall_s
+    ));
+    let empty = no_paper();
+    let mut verdict = Table::new(
+        "Verdict: mean PRMSE [m] against the best floor",
+        vec![
+            "Best floor".into(),
+            "Methods that beat it (PRMSE, change against the floor)".into(),
+            "Best method".into(),
+        ],
+    );
+    if let Some((floor, fv)) = best_floor(group) {
+        let mut scored: Vec<(String, f64)> = group
+            .methods()
+            .into_iter()
+            .filter(|m| !names::is_floor(m))
+            .filter_map(|m| mean_prmse(group, &m).map(|v| (m, v)))
+            .collect();
+        scored.sort_by(|a, b| a.1.total_cmp(&b.1));
+        let beating: Vec<String> = scored
+            .iter()
+            .filter(|(_, v)| *v < fv)
+            .map(|(m, v)| format!("{m} {v:.2} ({:+.0} %)", (v - fv) / fv * 100.0))
+            .collect();
+        verdict.push_row(vec![
+            Cell::text(format!("{floor} {fv:.2}")),
+            Cell::text(if beating.is_empty() {
+                "none".to_string()
+            } else {
+                beating.join("; ")
+            }),
+            Cell::text(
+                scored
+                    .first()
+                    .map_or_else(|| "-".into(), |(m, v)| format!("{m} {v:.2}")),
+            ),
+        ]);
+    }
+    let tables_dir = out.join("tables");
+    std::fs::create_dir_all(&tables_dir)
+        .with_context(|| format!("creating {}", tables_dir.display()))?;
+    verdict.write_markdown(tables_dir.join("verdict.md"))?;
+    verdict.write_csv(tables_dir.join("verdict.csv"))?;
+    report.push_section(Section::new("Verdict").table(verdict));
+    let mut s = Section::new(&part.title);
+    let per_metric = main_tables(&part.title, group, &empty);
+    reports::write_atomic(
+        tables_dir.join("benchmark.md"),
+        per_metric
+            .iter()
+            .map(Table::to_markdown)
+            .collect::<reports::Result<Vec<_>>>()?
+            .join("\n")
+            .as_bytes(),
+    )?;
+    main_table(&part.title, group, &empty).write_csv(tables_dir.join("benchmark.csv"))?;
+    for t in per_metric {
+        s = s.table(t);
+    }
+    if let Some(c) = consistency_table(&part.title, group) {
+        c.write_csv(tables_dir.join("benchmark-consistency.csv"))?;
+        s = s.table(c);
+    }
+    s = part_figures(s, part, group, "benchmark");
+    if !part.trainings.is_empty() {
+        let tt = training_table(part, &paper);
+        tt.write_csv(tables_dir.join("benchmark-training.csv"))?;
+        s = s.table(tt);
+    }
+    s = losses(part, s);
+    s = notes_paragraph(part, s);
+    report.push_section(s);
     report
         .write(out)
         .with_context(|| format!("writing the report into {}", out.display()))?;
