@@ -39,6 +39,37 @@ pub enum Command {
     /// Benchmark methods on a dataset folder (`dataset.toml`): train and fit on its training
     /// split, score on its test split beside the floors, write tables, figures and a report.
     Benchmark(BenchmarkArgs),
+    /// Import vendor IMU and reference logs into a dataset folder, with a column map.
+    Import(ImportArgs),
+}
+
+/// Arguments of `import`.
+#[derive(Debug, Args)]
+pub struct ImportArgs {
+    /// Column map TOML (columns, units, axes, time alignment; see `benchmarks/maps/xsens-dot.toml`).
+    #[arg(long)]
+    pub map: PathBuf,
+    /// A recording `NAME=IMU.csv,REFERENCE.csv` (repeatable); NAME becomes its folder.
+    #[arg(long, required = true)]
+    pub recording: Vec<String>,
+    /// `robot` or `auv`: how the dataset is scored (horizontal or 3D errors).
+    #[arg(long, value_parser = ["robot", "auv"])]
+    pub platform: String,
+    /// Dataset name in `dataset.toml`.
+    #[arg(long, default_value = "imported")]
+    pub name: String,
+    /// Training recordings of the split (default: all).
+    #[arg(long, value_delimiter = ',')]
+    pub train: Vec<String>,
+    /// Test recordings of the split (default: all).
+    #[arg(long, value_delimiter = ',')]
+    pub test: Vec<String>,
+    /// Output dataset folder: new, empty, or an earlier `import` output (with --force).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Replace an earlier output of this command (only the files its manifest lists).
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Arguments of `benchmark`.

@@ -3,6 +3,7 @@
 pub mod benchmark;
 pub mod evaluate;
 pub mod export;
+pub mod import;
 pub mod navigate;
 pub mod reproduce;
 pub mod simulate;
@@ -29,5 +30,6 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Train(a) => train::run(a),
         Command::Merge(a) => sweep_cmd::merge(a),
         Command::Benchmark(a) => benchmark::run(a),
+        Command::Import(a) => import::run(a),
     }
 }

@@ -26,6 +26,7 @@ fn new_part(part: &str, title: &str, dataset: &str) -> PartResults {
         reference_curves: BTreeMap::new(),
         notes: Vec::new(),
         wall_s: 0.0,
+        platform: None,
     }
 }
 
@@ -692,6 +693,7 @@ pub fn benchmark(
         })
     };
     let mut part = new_part("benchmark", &format!("Benchmark of {label}"), label);
+    part.platform = Some(if robot { "robot" } else { "auv" }.to_string());
     for r in test {
         part.truth_tracks
             .entry(r.name.clone())

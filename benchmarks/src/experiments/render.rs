@@ -242,7 +242,13 @@ fn metric_table(
 
 fn part_figures(mut s: Section, part: &PartResults, group: &Group, dir_prefix: &str) -> Section {
     // the protocols part mixes platforms: its groups say which one they are
-    let platform = if group.name.starts_with("robot") {
+    let platform = if let Some(p) = &part.platform {
+        if p == "robot" {
+            "rosbot"
+        } else {
+            "auv"
+        }
+    } else if group.name.starts_with("robot") {
         "rosbot"
     } else if group.name.starts_with("AUV") || !part.dataset.starts_with("rosbot") {
         "auv"
@@ -288,7 +294,11 @@ fn part_figures(mut s: Section, part: &PartResults, group: &Group, dir_prefix: &
                     track
                 });
                 let (x, y) = positive(&e.ate);
-                ate = ate.with_series(Series::new(&m, x, y));
+                // an ATE of zero everywhere (a floor fitted on the test trajectory itself)
+                // has nothing to show on a log axis
+                if !x.is_empty() {
+                    ate = ate.with_series(Series::new(&m, x, y));
+                }
             }
         }
         if let Some(r) = part.reference_curves.get(tr) {

@@ -162,6 +162,10 @@ pub struct PartResults {
     pub notes: Vec<String>,
     /// Wall time of the part \[s\].
     pub wall_s: f64,
+    /// `robot` or `auv` where the part is about one platform of a dataset folder (the
+    /// benchmark); absent for the study's parts, whose platform follows from their names.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub platform: Option<String>,
 }
 
 /// The whole study.
