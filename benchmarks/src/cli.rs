@@ -166,21 +166,31 @@ pub struct NavigateArgs {
     #[arg(long, value_enum)]
     pub method: Method,
     /// IMU CSV file (t_s,f_x_mps2,f_y_mps2,f_z_mps2,w_x_radps,w_y_radps,w_z_radps).
-    #[arg(long)]
-    pub imu: PathBuf,
+    #[arg(long, required_unless_present = "show_config")]
+    pub imu: Option<PathBuf>,
     /// Ground-truth CSV (truth schema); its first sample initialises the navigator.
-    #[arg(long)]
-    pub gt: PathBuf,
-    /// Method configuration (TOML); defaults are documented per method.
+    #[arg(long, required_unless_present = "show_config")]
+    pub gt: Option<PathBuf>,
+    /// Method configuration (TOML). Keys per method (print them with their defaults with
+    /// --show-config; docs/methods.md documents each): ins-2d, ins-3d, morpi-a, morpi-g,
+    /// ekf-nhc take a baselines config with one table per method (`[ins-2d]`: calibration;
+    /// `[ins-3d]`: mechanization, origin_*, calibration; `[morpi-a]`/`[morpi-g]`: peak
+    /// thresholds, heading, turn_threshold_deg, gain; `[ekf-nhc]`: filter, nhc, zupt); pidr-ekf
+    /// takes `[filter]`, update_rate_hz, the measurement-noise factor and R overrides; pidr and
+    /// morpi-pinn take none (the model holds the network).
     #[arg(long)]
     pub config: Option<PathBuf>,
+    /// Print the method's configuration keys with their default values (a valid --config
+    /// file) and exit.
+    #[arg(long)]
+    pub show_config: bool,
     /// Trained model directory (PiDR, PiDR-EKF, MoRPI-PINN), or a fitted MoRPI gain (morpi-a,
     /// morpi-g), from `pidr-bench train`.
     #[arg(long)]
     pub model: Option<PathBuf>,
     /// Output CSV (truth schema).
-    #[arg(long)]
-    pub out: PathBuf,
+    #[arg(long, required_unless_present = "show_config")]
+    pub out: Option<PathBuf>,
     /// Replace an existing output file (never one of the inputs).
     #[arg(long)]
     pub force: bool,

@@ -591,3 +591,27 @@ fn evaluate_refuses_a_truncated_estimate_and_measures_d_without_gt_noise() {
         "{err}"
     );
 }
+
+/// `docs/methods.md` holds every method's `--show-config` defaults, so the page the README
+/// links stays true; and the printed defaults are a valid `--config` file.
+#[test]
+fn the_methods_page_holds_every_default_config() {
+    let page = fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/methods.md"))
+        .unwrap();
+    for m in [
+        "ins-2d", "ins-3d", "morpi-a", "morpi-g", "ekf-nhc", "pidr-ekf",
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_pidr-bench"))
+            .args(["navigate", "--method", m, "--show-config"])
+            .output()
+            .unwrap();
+        assert!(out.status.success());
+        let text = String::from_utf8(out.stdout).unwrap();
+        let body: String = text.lines().skip(1).collect::<Vec<_>>().join("\n");
+        assert!(
+            page.contains(body.trim()),
+            "docs/methods.md lacks the defaults of {m}:\n{body}"
+        );
+        assert!(text.parse::<toml::Table>().is_ok(), "{m}: not TOML");
+    }
+}

@@ -31,14 +31,21 @@ pub fn align_start(imu: &[ImuSample], gt: &[PoseSample]) -> Result<(Vec<ImuSampl
 /// # Errors
 /// Bad files or config (named), a method failure, or a missing `--model` for learned methods.
 pub fn run(args: NavigateArgs) -> Result<()> {
-    let mut inputs: Vec<&std::path::Path> = vec![&args.imu, &args.gt];
+    if args.show_config {
+        print!("{}", default_config(args.method)?);
+        return Ok(());
+    }
+    let (Some(imu_path), Some(gt_path), Some(out)) = (&args.imu, &args.gt, &args.out) else {
+        bail!("--imu, --gt and --out are required (or use --show-config)");
+    };
+    let mut inputs: Vec<&std::path::Path> = vec![imu_path, gt_path];
     inputs.extend(args.config.as_deref());
     inputs.extend(args.model.as_deref());
-    crate::output::check_output_file(&args.out, &inputs, args.force)?;
-    let imu = sim::io::read_imu(&args.imu)
-        .with_context(|| format!("reading IMU {}", args.imu.display()))?;
-    let gt = sim::io::read_poses(&args.gt)
-        .with_context(|| format!("reading ground truth {}", args.gt.display()))?;
+    crate::output::check_output_file(out, &inputs, args.force)?;
+    let imu = sim::io::read_imu(imu_path)
+        .with_context(|| format!("reading IMU {}", imu_path.display()))?;
+    let gt = sim::io::read_poses(gt_path)
+        .with_context(|| format!("reading ground truth {}", gt_path.display()))?;
     let (imu, initial) = align_start(&imu, &gt)?;
     let config_text = match &args.config {
         Some(p) => Some(
@@ -103,7 +110,37 @@ pub fn run(args: NavigateArgs) -> Result<()> {
         }
     };
     let geodetic = solution.iter().all(|p| p.geodetic.is_some());
-    write_poses_atomic(&args.out, &solution, geodetic)
+    write_poses_atomic(out, &solution, geodetic)
+}
+
+/// The `--config` file of `method` with every key at its default value (TOML).
+///
+/// # Errors
+/// Serialisation failures (none for the built-in defaults).
+pub fn default_config(method: Method) -> Result<String> {
+    let name = cli_name(method);
+    Ok(match method {
+        Method::Pidr | Method::MorpiPinn => format!(
+            "# {name} takes no --config: the model directory from `pidr-bench train --method {name}` holds the network and its settings\n"
+        ),
+        Method::PidrEkf => format!(
+            "# pidr-ekf: every key with its default\n{}",
+            toml::to_string(&pidr::PidrEkfSpec::default())?
+        ),
+        _ => {
+            let spec = toml::Value::try_from(baselines::BaselinesSpec::default())?;
+            let section = spec
+                .get(name)
+                .cloned()
+                .with_context(|| format!("no [{name}] section in the baselines config"))?;
+            let mut table = toml::Table::new();
+            table.insert(name.to_string(), section);
+            format!(
+                "# {name}: every key with its default (a baselines config; other methods' tables may sit beside it)\n{}",
+                toml::to_string(&table)?
+            )
+        }
+    })
 }
 
 /// Writes poses in the truth schema atomically (temporary sibling, then rename).

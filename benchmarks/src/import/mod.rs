@@ -6,7 +6,7 @@
 //! |---|---|
 //! | [`map`] | the column map (`--map MAP.toml`): columns, units, axes, time alignment |
 //! | [`read`] | vendor CSV by column name; time stamps to seconds (counter unwrapping) |
-//! | [`derive`] | GT velocity and attitude where the reference has positions only |
+//! | [`derive`](mod@derive) | GT velocity and attitude where the reference has positions only |
 //!
 //! Conversions: time to seconds (`s`/`ms`/`us`/`ns`, a wrapping counter unwrapped), then every
 //! time relative to the recording's first IMU sample; accelerometer `g` times 9.80665 m/s^2;

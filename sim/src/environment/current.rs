@@ -14,7 +14,7 @@
 //! | symbol | meaning |
 //! |---|---|
 //! | c^n(t) | current in NED [m/s] |
-//! | c_0 | per-run mean current: magnitude U[speed_mps], direction U[direction_deg] |
+//! | c_0 | per-run mean current: magnitude uniform on `speed_mps`, direction uniform on `direction_deg` |
 //! | x_N, x_E, x_D | slow variations ([`super::spectral::SpectralProcess`]) |
 //!
 //! `c^n(t) = c_0 [cos dir, sin dir, 0] + [x_N(t), x_E(t), x_D(t)]`. The vehicle's heading,
