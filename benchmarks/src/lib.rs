@@ -10,6 +10,7 @@ pub mod dataset_dir;
 pub mod errors;
 pub mod experiments;
 pub mod export;
+pub mod external;
 pub mod import;
 pub mod learned;
 pub mod output;

@@ -135,3 +135,37 @@ fn a_sweep_renders_as_a_report_that_renders_again() {
     assert!((mean("ins", "0.4") / mean("ins", "0") - 1.0).abs() < 1e-3);
     assert!(mean("motion-prior", "0.4") > 2.0 * mean("motion-prior", "0"));
 }
+
+/// A profile's outside method is a sweep method like any other: its rows are in the summary.
+#[test]
+fn an_outside_method_runs_in_a_sweep() {
+    let dir = tempfile::tempdir().unwrap();
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/external/gyro_dr.py");
+    let script = script.display().to_string();
+    let profile = dir.path().join("p.toml");
+    fs::write(
+        &profile,
+        format!(
+            "name = \"p\"\ndescription = \"d\"\n[[external]]\nid = \"gyro-dr\"\n\
+             train = [\"python3\", \"{script}\", \"train\", \"--list\", \"{{train_list}}\", \"--model\", \"{{model_dir}}\"]\n\
+             navigate = [\"python3\", \"{script}\", \"navigate\", \"--imu\", \"{{imu}}\", \"--gt0\", \"{{gt}}\", \"--model\", \"{{model_dir}}\", \"--out\", \"{{out}}\"]\n"
+        ),
+    )
+    .unwrap();
+    let spec = dir.path().join("s.toml");
+    fs::write(
+        &spec,
+        "name = \"ext\"\nbase = \"rosbot\"\nmethods = [\"gyro-dr\", \"motion-prior\"]\nseeds = 1\nmaster_seed = 2\n[grid]\nerror_scale = [1.0]\n",
+    )
+    .unwrap();
+    let out = dir.path().join("sweep");
+    let mut a = args(&spec, out.clone(), 1, None);
+    a.profile = profile.display().to_string();
+    sweep_cmd::run(a).unwrap();
+    let summary = fs::read_to_string(out.join("summary.csv")).unwrap();
+    assert!(summary.contains(",gyro-dr,prmse_m,"), "{summary}");
+    assert!(
+        summary.contains(",gyro-dr,failed_trajectories,1,0,0,"),
+        "{summary}"
+    );
+}

@@ -10,7 +10,8 @@
 //! split), `max_epochs`, `inputs` (what the networks see: `all`, `time_only`, `no_time`, the
 //! ablation's controls). Methods: `ins` (2D INS on the robot, 3D INS on the AUV), `morpi-a`,
 //! `morpi-g`, `ekf-nhc`, `morpi-pinn`, `pidr`, and the floors `stay-at-start`, `train-mean`,
-//! `motion-prior` (`baselines::floors`). Each run simulates the base dataset with its own
+//! `motion-prior` (`baselines::floors`), and the ids of the profile's outside methods
+//! (`[[external]]`, see [`crate::external`]). Each run simulates the base dataset with its own
 //! seed, trains what it needs and scores every method on the primary split's test trajectories;
 //! rows are the test-set means of `prmse_m`, `mate_m`, `fde_m`, `tde_pct`.
 
@@ -251,11 +252,53 @@ pub fn run_point(base: &str, profile: &Profile, run: &RunPoint) -> Result<Vec<Re
                 let refs: Vec<&TrajectoryRecord> = train.iter().collect();
                 split_failures(test.iter().map(|r| run_floor(floor, &refs, r)).collect())
             }
-            other => bail!("unknown method {other}"),
+            other => match profile.externals.iter().find(|e| e.id == other) {
+                // an outside method of the profile: trained and run in a scratch folder
+                Some(ext) => split_failures(run_external(ext, &train, &test, run.seed)),
+                None => bail!("unknown method {other}"),
+            },
         };
         rows.extend(rows_of(m, &evals, failed));
     }
     Ok(rows)
+}
+
+/// An outside method trained on `train` and run on every `test` record, in a scratch folder
+/// removed afterwards; each trajectory's result (a failure kept, not raised).
+fn run_external(
+    ext: &crate::external::External,
+    train: &[TrajectoryRecord],
+    test: &[TrajectoryRecord],
+    seed: u64,
+) -> Vec<Result<Evaluation>> {
+    let root = match crate::external::work_root() {
+        Ok(r) => r,
+        Err(e) => return test.iter().map(|_| Err(anyhow::anyhow!("{e:#}"))).collect(),
+    };
+    let model = root.join("model");
+    let trained = ext.train(train, seed, &root, &model);
+    let out = test
+        .iter()
+        .enumerate()
+        .map(|(k, r)| match &trained {
+            Ok(()) => ext
+                .navigate(r, seed, &root.join(format!("run-{k}")), &model)
+                .and_then(|est| crate::experiments::methods::score(&ext.name, r, &est)),
+            Err(e) => Err(anyhow::anyhow!("{e:#}")),
+        })
+        .collect();
+    let _ = std::fs::remove_dir_all(&root);
+    out
+}
+
+/// The sweep schema with the profile's outside methods added to the method list.
+fn schema_with(profile: &Profile) -> SweepSchema {
+    let mut methods: Vec<String> = METHODS.iter().map(|m| m.to_string()).collect();
+    methods.extend(profile.externals.iter().map(|e| e.id.clone()));
+    let base = schema();
+    let mut s = SweepSchema::new(&base.bases, &methods);
+    s.params = base.params;
+    s
 }
 
 /// Runs `sweep`.
@@ -264,8 +307,8 @@ pub fn run_point(base: &str, profile: &Profile, run: &RunPoint) -> Result<Vec<Re
 /// A bad spec (names the file and field), a bad option, or failed runs (listed).
 pub fn run(args: SweepArgs) -> Result<()> {
     let file = SweepSpecFile::read(&args.spec)?;
-    let spec = file.validate(&schema(), &args.spec.display().to_string())?;
     let profile = Profile::load(&args.profile)?;
+    let spec = file.validate(&schema_with(&profile), &args.spec.display().to_string())?;
     let context = format!(
         "profile-sha256={}",
         hex(&Sha256::digest(profile.text.as_bytes()))

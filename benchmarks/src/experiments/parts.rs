@@ -190,6 +190,25 @@ fn evaluate_methods(
             }
         }
     }
+    // outside methods, trained on the same split and scored like the built-in ones; a
+    // failure (exit status, timeout, bad output) is a failed cell with the command's stderr
+    for ext in study.profile.externals.clone() {
+        if !wanted(&ext.name) {
+            continue;
+        }
+        let model = study.external_model(&ext, train);
+        for rec in test {
+            let r = match &model {
+                Ok(dir) => study
+                    .external_work(&format!("{}-{}", ext.id, rec.name))
+                    .and_then(|work| ext.navigate(rec, study.seed, &work, dir))
+                    .and_then(|est| super::methods::score(&ext.name, rec, &est)),
+                Err(e) => Err(anyhow::anyhow!("{e:#}")),
+            };
+            let r = r.with_context(|| format!("external method {}", ext.id));
+            push(&mut g, &mut part.notes, &ext.name, &rec.name, r);
+        }
+    }
     Ok(g)
 }
 
@@ -667,13 +686,24 @@ pub fn benchmark(
     methods: &[String],
 ) -> Result<PartResults> {
     let start = Instant::now();
+    let mut known: Vec<(String, String)> = BENCHMARK_METHODS
+        .iter()
+        .map(|(id, d)| (id.to_string(), d.to_string()))
+        .collect();
+    known.extend(
+        study
+            .profile
+            .externals
+            .iter()
+            .map(|e| (e.id.clone(), e.name.clone())),
+    );
     for m in methods {
-        if !BENCHMARK_METHODS.iter().any(|(id, _)| id == m) {
+        if !known.iter().any(|(id, _)| id == m) {
             anyhow::bail!(
                 "unknown method '{m}'; methods: {}",
-                BENCHMARK_METHODS
+                known
                     .iter()
-                    .map(|(id, _)| *id)
+                    .map(|(id, _)| id.as_str())
                     .collect::<Vec<_>>()
                     .join(", ")
             );
@@ -688,8 +718,8 @@ pub fn benchmark(
     let all = methods.is_empty();
     let ids: Vec<String> = methods.to_vec();
     let wanted = move |display: &str| -> bool {
-        all || BENCHMARK_METHODS.iter().any(|(id, d)| {
-            ids.iter().any(|m| m == id) && (*d == display || (*id == "ins" && display == ins.1))
+        all || known.iter().any(|(id, d)| {
+            ids.iter().any(|m| m == id) && (d == display || (id == "ins" && display == ins.1))
         })
     };
     let mut part = new_part("benchmark", &format!("Benchmark of {label}"), label);

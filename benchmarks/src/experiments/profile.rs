@@ -31,6 +31,9 @@ pub struct ProfileSpec {
     /// Which dataset variant each platform's parts use.
     #[serde(default)]
     pub datasets: DatasetsSpec,
+    /// Outside methods run as commands (see [`crate::external`]).
+    #[serde(default)]
+    pub external: Vec<crate::external::ExternalSpec>,
 }
 
 /// The `[datasets]` section: the built-in dataset behind the robot parts and the AUV parts
@@ -102,6 +105,8 @@ pub struct Profile {
     pub pidr_ekf: String,
     /// The dataset variant of each platform.
     pub datasets: Datasets,
+    /// Outside methods, scored beside the built-in ones in every group.
+    pub externals: Vec<crate::external::External>,
     /// The profile file's text (hashed into the manifest).
     pub text: String,
 }
@@ -158,6 +163,19 @@ impl Profile {
                 .datasets
                 .check()
                 .with_context(|| format!("{origin}: section [datasets]"))?,
+            externals: {
+                let mut v: Vec<crate::external::External> = Vec::new();
+                for e in &spec.external {
+                    let x = e
+                        .check()
+                        .with_context(|| format!("{origin}: [[external]]"))?;
+                    if v.iter().any(|o| o.id == x.id || o.name == x.name) {
+                        anyhow::bail!("{origin}: [[external]] id '{}' is used twice", x.id);
+                    }
+                    v.push(x);
+                }
+                v
+            },
             text: text.to_string(),
         })
     }

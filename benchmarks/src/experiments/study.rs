@@ -22,6 +22,18 @@ pub struct Study {
     pub progress: bool,
     datasets: BTreeMap<String, Arc<BTreeMap<String, TrajectoryRecord>>>,
     models: BTreeMap<String, (Arc<TrainedModel>, TrainingRecord)>,
+    /// Working folder of the outside methods (removed with the study) and their trained
+    /// model folders by method and training set.
+    external_root: Option<std::path::PathBuf>,
+    external_models: BTreeMap<String, Result<std::path::PathBuf, String>>,
+}
+
+impl Drop for Study {
+    fn drop(&mut self) {
+        if let Some(root) = &self.external_root {
+            let _ = std::fs::remove_dir_all(root);
+        }
+    }
 }
 
 impl Study {
@@ -33,7 +45,55 @@ impl Study {
             progress,
             datasets: BTreeMap::new(),
             models: BTreeMap::new(),
+            external_root: None,
+            external_models: BTreeMap::new(),
         }
+    }
+
+    /// A fresh working folder for one outside-method command.
+    ///
+    /// # Errors
+    /// I/O.
+    pub fn external_work(&mut self, what: &str) -> Result<std::path::PathBuf> {
+        if self.external_root.is_none() {
+            self.external_root = Some(crate::external::work_root()?);
+        }
+        let root = self.external_root.clone().unwrap_or_default();
+        let n = std::fs::read_dir(&root).map_or(0, |d| d.count());
+        let dir = root.join(format!(
+            "{n:05}-{}",
+            what.replace(|c: char| !c.is_ascii_alphanumeric(), "_")
+        ));
+        std::fs::create_dir_all(&dir)?;
+        Ok(dir)
+    }
+
+    /// The model folder of outside method `ext` trained on `training` (trained once per
+    /// study; a failure is kept and returned again).
+    ///
+    /// # Errors
+    /// The training's failure, with the command's stderr lines.
+    pub fn external_model(
+        &mut self,
+        ext: &crate::external::External,
+        training: &[TrajectoryRecord],
+    ) -> Result<std::path::PathBuf> {
+        let names: Vec<String> = training
+            .iter()
+            .map(|r| format!("{}@{}/{}#{}", r.name, r.scenario, r.imu_name, r.gt.len()))
+            .collect();
+        let key = format!("{}|{}", ext.id, names.join(","));
+        if let Some(r) = self.external_models.get(&key) {
+            return r.clone().map_err(|e| anyhow::anyhow!(e));
+        }
+        let work = self.external_work(&format!("train-{}", ext.id))?;
+        let model = work.join("model");
+        let r = ext
+            .train(training, self.seed, &work, &model)
+            .map(|()| model)
+            .map_err(|e| format!("{e:#}"));
+        self.external_models.insert(key, r.clone());
+        r.map_err(|e| anyhow::anyhow!(e))
     }
 
     /// The trajectories of built-in dataset `name`, simulated once per study.
