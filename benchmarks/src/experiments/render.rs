@@ -769,45 +769,52 @@ fn verdict_table(results: &StudyResults) -> Table {
             _ => Vec::new(),
         };
         for g in groups {
-            let Some((floor, fv)) = best_floor(g) else {
+            let Some(cells) = verdict_cells(g) else {
                 continue;
             };
-            let mut scored: Vec<(String, f64)> = g
-                .methods()
-                .into_iter()
-                .filter(|m| !names::is_floor(m))
-                .filter_map(|m| mean_prmse(g, &m).map(|v| (m, v)))
-                .collect();
-            scored.sort_by(|a, b| a.1.total_cmp(&b.1));
-            let beating: Vec<String> = scored
-                .iter()
-                .filter(|(_, v)| *v < fv)
-                .map(|(m, v)| format!("{m} {v:.2} ({:+.0} %)", (v - fv) / fv * 100.0))
-                .collect();
             let label = if part.part == "protocols" {
                 g.name.clone()
             } else {
                 part.title.clone()
             };
-            t.push_row(vec![
-                Cell::text(label),
-                Cell::text(format!("{floor} {fv:.2}")),
-                Cell::text(if beating.is_empty() {
-                    "none".to_string()
-                } else {
-                    beating.join("; ")
-                }),
-                Cell::text(
-                    scored
-                        .first()
-                        .map(|(m, v)| format!("{m} {v:.2}"))
-                        .unwrap_or_else(|| "-".into()),
-                ),
-            ]);
+            let mut row = vec![Cell::text(label)];
+            row.extend(cells);
+            t.push_row(row);
         }
     }
     t.with_note("Floors: stay-at-start (the first GT pose held), train-mean (the mean of the training runs' GT at the same time since start: all a map from time alone can know), motion-prior (gyro attitude times the training runs' mean speed). A method that does not beat the best floor has shown nothing the floor does not already know.")
         .with_note("Why the learned rows differ from the paper: PiDR and MoRPI-PINN map (t, f, w) to an absolute position. Where the test motion is the training motion (the robot's paper protocol, the AUV missions re-recorded) or every mission flies one survey pattern (auv-template), that map can recall where the vehicle was at time t; on paths it has not seen (the robot's unseen paths, the AUV's unseen missions) it has nothing but t, and it lands near the stay-at-start and train-mean floors. The simulated AUV missions fly through a water current drawn per run (0-0.3 m/s) at speeds through the water of 0.64-0.90 m/s, so a constant-speed dead reckoner (the motion-prior floor) drifts with the current instead of recovering the track from one speed; the template missions show the data structure the paper's AUV numbers need. Where a method fails (MoRPI without periodic peaks) it is not listed.")
+}
+
+/// The verdict of one group: the best floor, the methods that beat it (with the change
+/// against it) and the best method; `None` without a floor scored on every trajectory.
+fn verdict_cells(g: &Group) -> Option<Vec<Cell>> {
+    let (floor, fv) = best_floor(g)?;
+    let mut scored: Vec<(String, f64)> = g
+        .methods()
+        .into_iter()
+        .filter(|m| !names::is_floor(m))
+        .filter_map(|m| mean_prmse(g, &m).map(|v| (m, v)))
+        .collect();
+    scored.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let beating: Vec<String> = scored
+        .iter()
+        .filter(|(_, v)| *v < fv)
+        .map(|(m, v)| format!("{m} {v:.2} ({:+.0} %)", (v - fv) / fv * 100.0))
+        .collect();
+    Some(vec![
+        Cell::text(format!("{floor} {fv:.2}")),
+        Cell::text(if beating.is_empty() {
+            "none".to_string()
+        } else {
+            beating.join("; ")
+        }),
+        Cell::text(
+            scored
+                .first()
+                .map_or_else(|| "-".into(), |(m, v)| format!("{m} {v:.2}")),
+        ),
+    ])
 }
 
 fn slug(s: &str) -> String {
@@ -1023,32 +1030,8 @@ pub fn write_benchmark_report(results: &StudyResults, out: &Path) -> Result<()> 
             "Best method".into(),
         ],
     );
-    if let Some((floor, fv)) = best_floor(group) {
-        let mut scored: Vec<(String, f64)> = group
-            .methods()
-            .into_iter()
-            .filter(|m| !names::is_floor(m))
-            .filter_map(|m| mean_prmse(group, &m).map(|v| (m, v)))
-            .collect();
-        scored.sort_by(|a, b| a.1.total_cmp(&b.1));
-        let beating: Vec<String> = scored
-            .iter()
-            .filter(|(_, v)| *v < fv)
-            .map(|(m, v)| format!("{m} {v:.2} ({:+.0} %)", (v - fv) / fv * 100.0))
-            .collect();
-        verdict.push_row(vec![
-            Cell::text(format!("{floor} {fv:.2}")),
-            Cell::text(if beating.is_empty() {
-                "none".to_string()
-            } else {
-                beating.join("; ")
-            }),
-            Cell::text(
-                scored
-                    .first()
-                    .map_or_else(|| "-".into(), |(m, v)| format!("{m} {v:.2}")),
-            ),
-        ]);
+    if let Some(cells) = verdict_cells(group) {
+        verdict.push_row(cells);
     }
     let tables_dir = out.join("tables");
     std::fs::create_dir_all(&tables_dir)
