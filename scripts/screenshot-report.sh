@@ -57,10 +57,18 @@ fi
 trap 'rm -rf "$tmp"; rm -f "$probe"' EXIT
 
 run_chrome() {
-    # --user-data-dir keeps runs independent of any profile on the machine.
-    timeout 120 "$chrome" --headless --no-sandbox --disable-gpu --hide-scrollbars \
-        --user-data-dir="$tmp/profile" --run-all-compositor-stages-before-draw \
-        --virtual-time-budget=5000 "$@" 2>"$tmp/chrome.log"
+    # --user-data-dir keeps runs independent of any profile on the machine. A loaded
+    # machine can make one headless run time out or crash: up to three tries.
+    local try
+    for try in 1 2 3; do
+        if timeout 120 "$chrome" --headless --no-sandbox --disable-gpu --hide-scrollbars \
+            --user-data-dir="$tmp/profile-$try" --run-all-compositor-stages-before-draw \
+            --virtual-time-budget=5000 "$@" 2>"$tmp/chrome.log"; then
+            return 0
+        fi
+        echo "chromium attempt $try failed; retrying" >&2
+    done
+    return 1
 }
 
 {
@@ -91,19 +99,25 @@ run_chrome() {
     pre.textContent = "\n" + lines.join("\n") + "\n";
     body.appendChild(pre);
   }
-  if (document.readyState === "complete") { measure(); } else { window.addEventListener("load", measure); }
+  // table widths do not wait for images: measure once the DOM is parsed
+  if (document.readyState !== "loading") { measure(); } else { document.addEventListener("DOMContentLoaded", measure); }
 })();
 </script>
 JS
 } >"$probe"
 
-if ! run_chrome --window-size="$WIDTH,$TOP_HEIGHT" --dump-dom "file://$(cd "$(dirname "$probe")" && pwd)/$(basename "$probe")" >"$tmp/dom.html"; then
-    echo "error: chromium failed to render $index (see below)" >&2
-    cat "$tmp/chrome.log" >&2
-    exit 2
-fi
-grep -E '^(PAGE|TABLE) ' "$tmp/dom.html" >"$out_dir/table-widths.txt" || true
-page=$(grep -E '^PAGE ' "$out_dir/table-widths.txt" || true)
+page=""
+for attempt in 1 2 3; do
+    if ! run_chrome --window-size="$WIDTH,$TOP_HEIGHT" --dump-dom "file://$(cd "$(dirname "$probe")" && pwd)/$(basename "$probe")" >"$tmp/dom.html"; then
+        echo "error: chromium failed to render $index (see below)" >&2
+        cat "$tmp/chrome.log" >&2
+        exit 2
+    fi
+    grep -E '^(PAGE|TABLE) ' "$tmp/dom.html" >"$out_dir/table-widths.txt" || true
+    page=$(grep -E '^PAGE ' "$out_dir/table-widths.txt" || true)
+    [ -n "$page" ] && break
+    echo "the measuring script did not run (attempt $attempt); retrying" >&2
+done
 if [ -z "$page" ]; then
     echo "error: the measuring script did not run" >&2
     exit 2
