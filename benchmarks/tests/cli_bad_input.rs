@@ -6,16 +6,8 @@ use std::fs;
 use std::path::Path;
 use std::process::Command;
 
-fn run(args: &[&str]) -> (bool, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_pidr-bench"))
-        .args(args)
-        .output()
-        .expect("runs the binary");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::run;
 
 const IMU_HEADER: &str = "t_s,f_x_mps2,f_y_mps2,f_z_mps2,w_x_radps,w_y_radps,w_z_radps\n";
 const POSE_HEADER: &str =

@@ -5,16 +5,8 @@
 use benchmarks::dataset_dir::DatasetFile;
 use std::process::Command;
 
-fn run(args: &[&str]) -> (bool, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_pidr-bench"))
-        .args(args)
-        .output()
-        .expect("runs the binary");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::run;
 
 #[test]
 fn a_written_dataset_holds_the_studys_records_and_trains() {

@@ -34,17 +34,8 @@ navigate = ["python3", "-c", "import time; time.sleep(60)"]
 timeout_s = 1.0
 "#;
 
-fn run(args: &[&str], cwd: &Path) -> (bool, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_pidr-bench"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .expect("runs the binary");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::run_in as run;
 
 #[test]
 fn outside_methods_run_in_the_study_and_failures_become_failed_cells() {

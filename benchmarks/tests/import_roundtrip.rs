@@ -6,18 +6,9 @@
 
 use std::fmt::Write as _;
 use std::path::Path;
-use std::process::Command;
 
-fn run(args: &[&str]) -> (bool, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_pidr-bench"))
-        .args(args)
-        .output()
-        .expect("runs the binary");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::run;
 
 /// 3 s at rest, then a straight run at heading 30 deg, turns and a stop; 100 Hz (whole
 /// microseconds), noise-free 5 Hz GT.

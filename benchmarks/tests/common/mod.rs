@@ -1,0 +1,27 @@
+//! Helpers shared by the command-line tests (each test file is its own crate and uses a part).
+#![allow(dead_code)]
+
+use std::path::Path;
+use std::process::Command;
+
+/// Runs `pidr-bench` with `args`: whether it succeeded, and its stderr.
+pub fn run(args: &[&str]) -> (bool, String) {
+    output(Command::new(env!("CARGO_BIN_EXE_pidr-bench")).args(args))
+}
+
+/// As [`run`], in the working directory `cwd`.
+pub fn run_in(args: &[&str], cwd: &Path) -> (bool, String) {
+    output(
+        Command::new(env!("CARGO_BIN_EXE_pidr-bench"))
+            .args(args)
+            .current_dir(cwd),
+    )
+}
+
+fn output(cmd: &mut Command) -> (bool, String) {
+    let out = cmd.output().expect("runs the binary");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
