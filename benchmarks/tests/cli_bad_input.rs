@@ -510,29 +510,9 @@ fn evaluate_refuses_a_truncated_estimate_and_measures_d_without_gt_noise() {
     assert!(ok, "{err}");
     let truth = format!("{r}/truth.csv");
     let gt = format!("{r}/gt.csv");
-    let json = |args: &[&str]| -> serde_json::Value {
-        let out = Command::new(env!("CARGO_BIN_EXE_pidr-bench"))
-            .args(args)
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let text = String::from_utf8(out.stdout).unwrap();
-        serde_json::from_str(text.lines().next().unwrap()).unwrap()
-    };
     // D from the noisy 5 Hz GT against the noise-free truth's own length
-    let exact = json(&[
-        "evaluate",
-        "--planar",
-        "--estimate",
-        &truth,
-        "--truth",
-        &truth,
-    ]);
-    let noisy = json(&["evaluate", "--planar", "--estimate", &truth, "--truth", &gt]);
+    let exact = common::evaluate(&["--planar", "--estimate", &truth, "--truth", &truth]);
+    let noisy = common::evaluate(&["--planar", "--estimate", &truth, "--truth", &gt]);
     let (d_exact, d_noisy) = (
         exact["path_length_m"].as_f64().unwrap(),
         noisy["path_length_m"].as_f64().unwrap(),
@@ -550,8 +530,7 @@ fn evaluate_refuses_a_truncated_estimate_and_measures_d_without_gt_noise() {
         !ok && err.contains("not covered") && err.contains("300 s"),
         "{err}"
     );
-    let partial = json(&[
-        "evaluate",
+    let partial = common::evaluate(&[
         "--planar",
         "--estimate",
         &short,
@@ -568,7 +547,7 @@ fn evaluate_refuses_a_truncated_estimate_and_measures_d_without_gt_noise() {
         .map(|l| l.split(',').take(4).collect::<Vec<_>>().join(",") + "\n")
         .collect();
     let pos = write(root.path(), "positions.csv", &positions);
-    let only = json(&["evaluate", "--planar", "--estimate", &pos, "--truth", &gt]);
+    let only = common::evaluate(&["--planar", "--estimate", &pos, "--truth", &gt]);
     assert_eq!(only["prmse_m"], noisy["prmse_m"]);
     assert_eq!(only["fde_m"], noisy["fde_m"]);
     // without a position column it names what is required

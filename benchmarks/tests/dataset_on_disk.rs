@@ -3,7 +3,6 @@
 //! IMUs and rates, and the GT and IMU samples of the study's records; `train` reads the folder.
 
 use benchmarks::dataset_dir::DatasetFile;
-use std::process::Command;
 
 mod common;
 use common::run;
@@ -157,24 +156,8 @@ fn morpi_is_fitted_and_navigates_from_the_command_line() {
         &p("est.csv"),
     ]);
     assert!(ok, "{err}");
-    let out = Command::new(env!("CARGO_BIN_EXE_pidr-bench"))
-        .args([
-            "evaluate",
-            "--planar",
-            "--estimate",
-            &p("est.csv"),
-            "--truth",
-        ])
-        .arg(format!("{}/truth.csv", p("test")))
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let text = String::from_utf8(out.stdout).unwrap();
-    let m: serde_json::Value = serde_json::from_str(text.lines().next().unwrap()).unwrap();
+    let truth = format!("{}/truth.csv", p("test"));
+    let m = common::evaluate(&["--planar", "--estimate", &p("est.csv"), "--truth", &truth]);
     let prmse = m["prmse_m"].as_f64().unwrap();
     assert!(
         prmse < 25.0 / 3.0,
@@ -250,18 +233,8 @@ fn the_ins_on_an_exported_trajectory_reproduces_the_report_cell() {
         &est,
     ]);
     assert!(ok, "{err}");
-    let out = Command::new(env!("CARGO_BIN_EXE_pidr-bench"))
-        .args(["evaluate", "--planar", "--estimate", &est, "--truth"])
-        .arg(&reference)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let text = String::from_utf8(out.stdout).unwrap();
-    let cli: serde_json::Value = serde_json::from_str(text.lines().next().unwrap()).unwrap();
+    let reference = reference.display().to_string();
+    let cli = common::evaluate(&["--planar", "--estimate", &est, "--truth", &reference]);
     // the report's cell, computed as `reproduce` computes it
     let records = benchmarks::experiments::data::load_dataset("rosbot", 1).unwrap();
     let cell = benchmarks::experiments::methods::run_baseline(

@@ -100,23 +100,9 @@ fn from_dataset_dir(dir: &Path, train: &[String]) -> Result<Vec<TrajectoryData>>
     } else {
         train.to_vec()
     };
-    names
+    crate::experiments::disk::records_from_dir(dir, &file, &names)?
         .iter()
-        .map(|n| {
-            let t = file.trajectory(n).with_context(|| {
-                format!(
-                    "{}: no trajectory {n}; available: {}",
-                    dir.join(crate::dataset_dir::DATASET_FILE).display(),
-                    file.names().join(", ")
-                )
-            })?;
-            let gt_path = dir.join(&t.dir).join("gt.csv");
-            let gt = sim::io::read_poses(&gt_path)
-                .with_context(|| format!("reading {}", gt_path.display()))?;
-            let p = dir.join(&t.imu_file);
-            let imu = sim::io::read_imu(&p).with_context(|| format!("reading {}", p.display()))?;
-            Ok(TrajectoryData::new(n.clone(), imu, gt)?)
-        })
+        .map(TrajectoryRecord::training_data)
         .collect()
 }
 

@@ -69,33 +69,14 @@ fn add_tracks(part: &mut PartResults, recs: &[TrajectoryRecord]) {
     }
 }
 
-/// Runs the baselines, MoRPI-PINN, PiDR and PiDR-EKF of one split and returns its group.
-#[allow(clippy::too_many_arguments)]
-fn evaluate_split(
-    study: &mut Study,
-    part: &mut PartResults,
-    dataset: &str,
-    group_name: &str,
-    train: &[TrajectoryRecord],
-    test: &[TrajectoryRecord],
-    ins: (Method, &str),
-    with_ekf_nhc: bool,
-) -> Result<Group> {
-    evaluate_methods(
-        study,
-        part,
-        dataset,
-        group_name,
-        train,
-        test,
-        ins,
-        with_ekf_nhc,
-        &|_| true,
-    )
+/// Every method: the filter of the study's parts.
+fn all_methods(_: &str) -> bool {
+    true
 }
 
-/// As [`evaluate_split`], running only the methods (display names) `wanted` accepts; the
-/// floors always run.
+/// Runs the baselines, MoRPI-PINN, PiDR, PiDR-EKF and the profile's outside methods of one
+/// split, those (by display name) that `wanted` accepts, and returns its group; the floors
+/// always run.
 #[allow(clippy::too_many_arguments)]
 fn evaluate_methods(
     study: &mut Study,
@@ -257,7 +238,7 @@ fn main_part(
     let mut part = new_part(part_name, title, dataset);
     let (name, train, test) = split_records(study, dataset, 0)?;
     add_tracks(&mut part, &test);
-    let g = evaluate_split(
+    let g = evaluate_methods(
         study,
         &mut part,
         dataset,
@@ -266,6 +247,7 @@ fn main_part(
         &test,
         ins,
         with_ekf_nhc,
+        &all_methods,
     )?;
     part.groups.push(g);
     part.wall_s = start.elapsed().as_secs_f64();
@@ -568,7 +550,17 @@ pub fn protocols(study: &mut Study) -> Result<PartResults> {
     ];
     for (dataset, name, train, test, ins, ekf_nhc) in groups {
         add_tracks(&mut part, test);
-        let g = evaluate_split(study, &mut part, dataset, name, train, test, ins, ekf_nhc)?;
+        let g = evaluate_methods(
+            study,
+            &mut part,
+            dataset,
+            name,
+            train,
+            test,
+            ins,
+            ekf_nhc,
+            &all_methods,
+        )?;
         part.groups.push(g);
     }
     // what the paper's numbers would need: the test IMU as collocation points (transductive),

@@ -25,3 +25,20 @@ fn output(cmd: &mut Command) -> (bool, String) {
         String::from_utf8_lossy(&out.stderr).into_owned(),
     )
 }
+
+/// Runs `pidr-bench evaluate` with `args` (after the subcommand) and returns the JSON of its
+/// first stdout line; panics with its stderr when it fails.
+pub fn evaluate(args: &[&str]) -> serde_json::Value {
+    let out = Command::new(env!("CARGO_BIN_EXE_pidr-bench"))
+        .arg("evaluate")
+        .args(args)
+        .output()
+        .expect("runs the binary");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).expect("UTF-8 output");
+    serde_json::from_str(text.lines().next().expect("a JSON line")).expect("JSON")
+}
