@@ -130,41 +130,12 @@ pub struct SimulateArgs {
     pub list: bool,
 }
 
-/// Navigation methods selectable on the command line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum Method {
-    /// Planar INS (ground robot).
-    #[value(name = "ins-2d")]
-    Ins2d,
-    /// 3D INS on the full Earth model (AUV).
-    #[value(name = "ins-3d")]
-    Ins3d,
-    /// MoRPI with the lateral specific force.
-    #[value(name = "morpi-a")]
-    MorpiA,
-    /// MoRPI with the yaw rate.
-    #[value(name = "morpi-g")]
-    MorpiG,
-    /// Error-state EKF with non-holonomic and zero-velocity updates.
-    #[value(name = "ekf-nhc")]
-    EkfNhc,
-    /// A trained PiDR network (needs --model).
-    #[value(name = "pidr")]
-    Pidr,
-    /// PiDR outputs fused in the error-state EKF (needs --model).
-    #[value(name = "pidr-ekf")]
-    PidrEkf,
-    /// A trained MoRPI-PINN network (re-derivation; needs --model).
-    #[value(name = "morpi-pinn")]
-    MorpiPinn,
-}
-
 /// Arguments of `navigate`.
 #[derive(Debug, Args)]
 pub struct NavigateArgs {
-    /// The method.
-    #[arg(long, value_enum)]
-    pub method: Method,
+    /// The method (ids of the registry, `crate::registry`).
+    #[arg(long, value_parser = crate::registry::id_parser(|_| true))]
+    pub method: String,
     /// IMU CSV file (t_s,f_x_mps2,f_y_mps2,f_z_mps2,w_x_radps,w_y_radps,w_z_radps).
     #[arg(long, required_unless_present = "show_config")]
     pub imu: Option<PathBuf>,
@@ -239,29 +210,13 @@ pub struct ExportArgs {
     pub force: bool,
 }
 
-/// Trainable methods.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum TrainMethod {
-    /// PiDR (the paper's network).
-    #[value(name = "pidr")]
-    Pidr,
-    /// MoRPI-PINN (planar re-derivation).
-    #[value(name = "morpi-pinn")]
-    MorpiPinn,
-    /// MoRPI with the lateral specific force: fits and stores the gain.
-    #[value(name = "morpi-a")]
-    MorpiA,
-    /// MoRPI with the yaw rate: fits and stores the gain.
-    #[value(name = "morpi-g")]
-    MorpiG,
-}
-
 /// Arguments of `train`.
 #[derive(Debug, Args)]
 pub struct TrainArgs {
-    /// The method.
-    #[arg(long, value_enum)]
-    pub method: TrainMethod,
+    /// The method: a network (pidr, morpi-pinn; pidr-ekf trains its PiDR network), a MoRPI
+    /// gain (morpi-a, morpi-g), or the training GT of a floor (train-mean, motion-prior).
+    #[arg(long, value_parser = crate::registry::id_parser(|m| m.fit != crate::registry::Fit::Nothing))]
+    pub method: String,
     /// Built-in dataset name (rosbot, rosbot-reruns, auv, auv-template), a dataset folder
     /// written by `simulate --dataset` (with `dataset.toml`; --train names trajectories), or a
     /// run folder written by `simulate --scenario` (--train names IMUs).

@@ -1,72 +1,155 @@
 //! Learned methods (PiDR, PiDR-EKF, MoRPI-PINN) behind the command line and the experiments:
 //! loading a trained model directory and running it on one IMU stream.
 
-use crate::cli::Method;
 use crate::experiments::data::TrajectoryRecord;
-use crate::experiments::methods::Evaluation;
+use crate::experiments::methods::{names, run_model, Evaluation};
+use crate::registry::{Cells, Fit, MethodContext, NavigateInput, Split};
 use anyhow::{bail, Context, Result};
-use nav::{ImuSample, PoseSample, Trajectory};
+use nav::{ImuSample, Trajectory};
 use std::path::Path;
 
-/// Runs a learned method from a model directory written by `pidr-bench train`; `config` is
-/// the PiDR-EKF configuration (TOML body) for `pidr-ekf`.
+/// Loads a model directory and checks it holds a network of `kind`.
+fn load_network(model: &Path, kind: pidr::ModelKind) -> Result<pidr::TrainedModel> {
+    let m = pidr::TrainedModel::load_any(model)
+        .with_context(|| format!("loading {}", model.display()))?;
+    if m.kind() != kind {
+        bail!(
+            "{} holds a {} model, not {}",
+            model.display(),
+            m.kind().name(),
+            kind.name()
+        );
+    }
+    Ok(m)
+}
+
+/// The `--model` of a learned method, or the error that says how to get one.
+fn model_dir<'a>(input: &NavigateInput<'a>) -> Result<&'a Path> {
+    input.model.with_context(|| {
+        format!(
+            "--method {} needs --model MODEL_DIR (from `pidr-bench train --method {}`)",
+            input.id,
+            if input.id == crate::registry::names::PIDR_EKF_ID {
+                "pidr"
+            } else {
+                input.id
+            }
+        )
+    })
+}
+
+/// `navigate` with PiDR or MoRPI-PINN: the network of `--model` on the IMU stream (it maps
+/// (t - t0, f, w) to the state and uses no initial state).
 ///
 /// # Errors
-/// A model directory that does not load or holds the other kind of network.
-pub fn navigate_with_model(
-    method: Method,
-    model: &Path,
-    config: Option<&str>,
-    imu: &[ImuSample],
-    initial: &PoseSample,
-    _gt: &[PoseSample],
-) -> Result<Trajectory> {
+/// A missing `--model`, one that does not load or holds the other kind of network.
+pub fn navigate_network(input: &NavigateInput) -> Result<Trajectory> {
     use nav::Navigator;
-    let expect = |m: &pidr::TrainedModel, kind: pidr::ModelKind| -> Result<()> {
-        if m.kind() != kind {
-            bail!(
-                "{} holds a {} model, not {}",
-                model.display(),
-                m.kind().name(),
-                kind.name()
-            );
-        }
-        Ok(())
+    let kind = match crate::registry::builtin(input.id)?.fit {
+        Fit::Network(k) => k,
+        _ => bail!("{} is not a network", input.id),
     };
-    match method {
-        Method::Pidr | Method::MorpiPinn => {
-            let kind = if method == Method::Pidr {
-                pidr::ModelKind::Pidr
-            } else {
-                pidr::ModelKind::MorpiPinn
-            };
-            let mut m = pidr::TrainedModel::load_any(model)
-                .with_context(|| format!("loading {}", model.display()))?;
-            expect(&m, kind)?;
-            // the network maps (t - t0, f, w) to the state; it uses no initial state
-            Ok(m.navigate_checked(imu, initial)?)
-        }
-        Method::PidrEkf => {
-            let cfg = pidr::PidrEkfConfig::from_toml_str(config.unwrap_or(""))?;
-            let mut f = pidr::PidrEkf::load(model, cfg)
-                .with_context(|| format!("loading {}", model.display()))?;
-            let est = f.navigate_checked(imu, initial)?;
-            if let Some(Ok(Some(nis))) = f.last_run().map(|r| r.nis_summary()) {
-                let s = baselines::ekf::ConsistencySummary {
-                    dof: nis.dof,
-                    count: nis.count,
-                    mean: nis.mean,
-                    interval: nis.mean_interval,
-                };
-                eprintln!(
-                    "PiDR-EKF NIS: mean {:.3} over {} updates of {} dof (95 % interval of a consistent filter {:.3} to {:.3}): {}",
-                    nis.mean, nis.count, nis.dof, nis.mean_interval.0, nis.mean_interval.1, s.verdict()
-                );
-            }
-            Ok(est)
-        }
-        other => bail!("{other:?} is not a learned method"),
+    let mut m = load_network(model_dir(input)?, kind)?;
+    Ok(m.navigate_checked(input.imu, input.initial)?)
+}
+
+/// `navigate` with PiDR-EKF: the PiDR network of `--model` fused in the error-state EKF, the
+/// `--config` a PiDR-EKF configuration; prints the filter's NIS verdict on stderr.
+///
+/// # Errors
+/// A missing or wrong `--model`, a bad config, filter failures.
+pub fn navigate_pidr_ekf(input: &NavigateInput) -> Result<Trajectory> {
+    use nav::Navigator;
+    let model = model_dir(input)?;
+    let cfg = match input.config {
+        Some((text, path)) => pidr::PidrEkfConfig::from_toml_str(text)
+            .with_context(|| format!("config {}", path.display()))?,
+        None => pidr::PidrEkfConfig::from_toml_str("")?,
+    };
+    let mut f = pidr::PidrEkf::load(model, cfg)
+        .with_context(|| format!("loading {}", model.display()))?;
+    let est = f.navigate_checked(input.imu, input.initial)?;
+    if let Some(Ok(Some(nis))) = f.last_run().map(|r| r.nis_summary()) {
+        let s = baselines::ekf::ConsistencySummary {
+            dof: nis.dof,
+            count: nis.count,
+            mean: nis.mean,
+            interval: nis.mean_interval,
+        };
+        eprintln!(
+            "PiDR-EKF NIS: mean {:.3} over {} updates of {} dof (95 % interval of a consistent filter {:.3} to {:.3}): {}",
+            nis.mean, nis.count, nis.dof, nis.mean_interval.0, nis.mean_interval.1, s.verdict()
+        );
     }
+    Ok(est)
+}
+
+/// `--show-config` of PiDR and MoRPI-PINN: none (the model directory holds the network and
+/// its settings).
+///
+/// # Errors
+/// None.
+pub fn network_config(id: &str) -> Result<String> {
+    Ok(format!(
+        "# {id} takes no --config: the model directory from `pidr-bench train --method {id}` holds the network and its settings\n"
+    ))
+}
+
+/// `--show-config` of PiDR-EKF: every key with its default.
+///
+/// # Errors
+/// Serialisation failures (none for the defaults).
+pub fn pidr_ekf_config_text(id: &str) -> Result<String> {
+    Ok(format!(
+        "# {id}: every key with its default\n{}",
+        toml::to_string(&pidr::PidrEkfSpec::default())?
+    ))
+}
+
+/// Registry entry of `pidr`.
+///
+/// # Errors
+/// The training's failure.
+pub fn run_pidr(ctx: &mut dyn MethodContext, split: &Split) -> Cells {
+    network_cells(ctx, split, pidr::ModelKind::Pidr, names::PIDR)
+}
+
+/// Registry entry of `morpi-pinn`.
+///
+/// # Errors
+/// The training's failure.
+pub fn run_morpi_pinn(ctx: &mut dyn MethodContext, split: &Split) -> Cells {
+    network_cells(ctx, split, pidr::ModelKind::MorpiPinn, names::MORPI_PINN)
+}
+
+fn network_cells(
+    ctx: &mut dyn MethodContext,
+    split: &Split,
+    kind: pidr::ModelKind,
+    display: &str,
+) -> Cells {
+    let model = ctx.network(kind, split)?;
+    Ok(split
+        .test
+        .iter()
+        .map(|r| run_model(&model, display, r))
+        .collect())
+}
+
+/// Registry entry of `pidr-ekf`: the PiDR network of the split (the one `pidr` uses), its
+/// measurement noise from the training records, then every test record.
+///
+/// # Errors
+/// The training's failure.
+pub fn run_pidr_ekf_split(ctx: &mut dyn MethodContext, split: &Split) -> Cells {
+    let model = ctx.network(pidr::ModelKind::Pidr, split)?;
+    let noise = pidr_ekf_noise(&model, split.train);
+    let section = ctx.pidr_ekf().to_string();
+    Ok(split
+        .test
+        .iter()
+        .map(|r| run_pidr_ekf(&model, &section, &noise, r))
+        .collect())
 }
 
 /// The PiDR-EKF configuration for one record: the profile's `[pidr_ekf]` section, with the
@@ -129,9 +212,7 @@ pub fn run_pidr_ekf(
         Ok(n) => n.clone(),
         Err(e) => anyhow::bail!("PiDR-EKF measurement noise for {}: {e:#}", rec.name),
     };
-    use crate::experiments::methods::{
-        names, reference_index, score, FilterConsistency, Statistic,
-    };
+    use crate::experiments::methods::{reference_index, score, FilterConsistency, Statistic};
     let source = |imu: &[ImuSample]| model.predict(imu);
     let mut filter = pidr::PidrEkf::new(source, cfg, noise)?;
     let index = reference_index(&rec.imu, &rec.truth_at_gt);

@@ -14,4 +14,5 @@ pub mod external;
 pub mod import;
 pub mod learned;
 pub mod output;
+pub mod registry;
 pub mod sweep;

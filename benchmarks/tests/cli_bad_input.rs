@@ -569,9 +569,12 @@ fn evaluate_refuses_a_truncated_estimate_and_measures_d_without_gt_noise() {
 fn the_methods_page_holds_every_default_config() {
     let page = fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/methods.md"))
         .unwrap();
-    for m in [
-        "ins-2d", "ins-3d", "morpi-a", "morpi-g", "ekf-nhc", "pidr-ekf",
-    ] {
+    for m in benchmarks::registry::BUILTIN
+        .iter()
+        .filter(|m| m.config_section.is_some() && m.kind != benchmarks::registry::Kind::Learned)
+        .map(|m| m.id)
+        .chain(["pidr-ekf"])
+    {
         let out = Command::new(env!("CARGO_BIN_EXE_pidr-bench"))
             .args(["navigate", "--method", m, "--show-config"])
             .output()

@@ -1,4 +1,4 @@
-//! Outside methods in `reproduce`: the shipped Python example (standard library only) is
+//! Outside methods and every registry id in `reproduce`: the shipped Python example (standard library only) is
 //! trained and run by the study and appears in its tables like a built-in method; a command
 //! that fails and one that hangs become failed cells carrying their stderr or the timeout; a
 //! profile with an unknown placeholder is refused, naming it. Needs `python3` on the PATH.
@@ -47,7 +47,17 @@ fn outside_methods_run_in_the_study_and_failures_become_failed_cells() {
     let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let dir = tempfile::tempdir().unwrap();
     let profile = dir.path().join("tiny.toml");
-    std::fs::write(&profile, TINY).unwrap();
+    // every built-in id of the registry and the three outside methods, named in `[methods]`
+    let ids: Vec<String> = benchmarks::registry::builtin_ids()
+        .into_iter()
+        .chain(["gyro-dr", "crasher", "sleeper"])
+        .map(|i| format!("'{i}'"))
+        .collect();
+    std::fs::write(
+        &profile,
+        format!("{TINY}\n[methods]\nrobot = [{}]\n", ids.join(", ")),
+    )
+    .unwrap();
     let out = dir.path().join("report");
     let (ok, err) = run(
         &[
@@ -71,6 +81,14 @@ fn outside_methods_run_in_the_study_and_failures_become_failed_cells() {
     let cells: Vec<&str> = row.split('|').map(str::trim).collect();
     for c in &cells[2..6] {
         assert!(c.parse::<f64>().is_ok(), "cell '{c}' in {row}");
+    }
+    // every registry method has its row (the robot table runs all of them, ins-3d included)
+    for m in &benchmarks::registry::BUILTIN {
+        assert!(
+            md.lines().any(|l| l.starts_with(&format!("| {}", m.display))),
+            "no row of {} in:\n{md}",
+            m.display
+        );
     }
     let crash = md.lines().find(|l| l.starts_with("| crasher")).unwrap();
     assert!(crash.contains("failed"), "{crash}");

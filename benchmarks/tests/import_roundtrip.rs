@@ -145,7 +145,7 @@ fn a_dot_export_imports_to_the_native_solution_and_positions_only_get_an_attitud
         "--dataset",
         &p("imp"),
         "--methods",
-        "ins",
+        "ins-2d",
         "--out",
         &p("bench"),
     ]);

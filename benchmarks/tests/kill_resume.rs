@@ -215,7 +215,7 @@ fn reproduce_killed_at_any_point_resumes_to_the_uninterrupted_result() {
 const SWEEP: &str = r#"
 name = "kill-test"
 base = "rosbot"
-methods = ["ins", "pidr"]
+methods = ["ins-2d", "pidr"]
 seeds = 2
 master_seed = 3
 [grid]

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 const SPEC: &str = r#"
 name = "cli-test"
 base = "rosbot"
-methods = ["ins"]
+methods = ["ins-2d"]
 seeds = 2
 master_seed = 5
 [grid]
@@ -75,7 +75,7 @@ fn bad_study_sweep_spec_names_the_field() {
         msg.contains("errr_scale") && msg.contains("bad.toml"),
         "{msg}"
     );
-    fs::write(&spec, SPEC.replace("\"ins\"", "\"magic\"")).unwrap();
+    fs::write(&spec, SPEC.replace("\"ins-2d\"", "\"magic\"")).unwrap();
     let msg = format!(
         "{:#}",
         sweep_cmd::run(args(&spec, dir.path().join("o2"), 1, None)).unwrap_err()
@@ -93,7 +93,7 @@ fn a_sweep_renders_as_a_report_that_renders_again() {
     let spec = dir.path().join("s.toml");
     fs::write(
         &spec,
-        "name = \"current\"\nbase = \"auv\"\nmethods = [\"ins\", \"motion-prior\"]\nseeds = 1\nmaster_seed = 3\ncommon_random_numbers = true\n[grid]\ncurrent_mps = [0.0, 0.4]\n",
+        "name = \"current\"\nbase = \"auv\"\nmethods = [\"ins-3d\", \"motion-prior\"]\nseeds = 1\nmaster_seed = 3\ncommon_random_numbers = true\n[grid]\ncurrent_mps = [0.0, 0.4]\n",
     )
     .unwrap();
     let sw = dir.path().join("sweep");
@@ -110,7 +110,7 @@ fn a_sweep_renders_as_a_report_that_renders_again() {
         "prmse_m",
         "current_mps=0.4",
         "motion-prior",
-        "ins",
+        "ins-3d",
         "figures/prmse_m-vs-current_mps",
     ] {
         assert!(md.contains(needed), "report.md lacks {needed}");
@@ -132,7 +132,7 @@ fn a_sweep_renders_as_a_report_that_renders_again() {
             .unwrap_or_else(|| panic!("no {method} at {c}:\n{summary}"));
         line.split(',').nth(6).unwrap().parse().unwrap()
     };
-    assert!((mean("ins", "0.4") / mean("ins", "0") - 1.0).abs() < 1e-3);
+    assert!((mean("ins-3d", "0.4") / mean("ins-3d", "0") - 1.0).abs() < 1e-3);
     assert!(mean("motion-prior", "0.4") > 2.0 * mean("motion-prior", "0"));
 }
 

@@ -11,10 +11,12 @@
 //! (`assets/LICENSE-DejaVu.txt`), so output never depends on the fonts
 //! installed on the machine.
 //!
-//! Colours are fixed per method name ([`method_color`], from the
-//! Okabe–Ito based [`PALETTE`]), so a method looks the same in every
-//! figure; a figure whose series would come out too alike gives them
-//! other palette colours ([`figure_colors`], CIEDE2000 >= 20). All data is
+//! Colours: a caller sets a series' colour (`with_color`, the benchmarks
+//! take theirs from the Okabe–Ito based [`PALETTE`] through their method
+//! registry, so a method looks the same in every figure); a series without
+//! one gets [`method_color`] of its name (black for the ground truth, else
+//! derived from the name); a figure whose series would come out too alike
+//! gives them other palette colours ([`figure_colors`], CIEDE2000 >= 20). All data is
 //! clipped to the plotting rectangle before drawing, methods that output
 //! independent points per epoch can be drawn as points
 //! ([`Series::pointwise`]), and [`svg_check::check_svg`] checks a rendered

@@ -67,33 +67,6 @@ pub const DASH_CUE_ABOVE: usize = 8;
 /// figure (see [`crate::ciede2000`]).
 pub const MIN_SERIES_DELTA_E: f64 = 20.0;
 
-/// The registry of known methods: (normalised aliases, palette index).
-const METHODS: &[(&[&str], usize)] = &[
-    (&["gt", "truth", "ground-truth"], 0),
-    (&["pidr"], 1),
-    (&["pidr-ekf"], 2),
-    (&["morpi-pinn"], 3),
-    (&["morpi-a", "morpi"], 4),
-    (&["morpi-g"], 5),
-    (&["2d-ins", "ins-2d", "ins"], 6),
-    (
-        &[
-            "unaided-ins-reference",
-            "closed-form-reference",
-            "closed-form",
-            "reference",
-        ],
-        7,
-    ),
-    (&["pidr-(transductive)", "pidr-transductive"], 8),
-    (&["pidr-(aided)", "pidr-aided"], 9),
-    (&["3d-ins", "ins-3d"], 10),
-    (&["ekf-nhc"], 11),
-    (&["stay-at-start"], 12),
-    (&["train-mean"], 13),
-    (&["motion-prior"], 14),
-];
-
 /// How much the paper's bars are lightened towards white (see [`paper_tint`]).
 pub const PAPER_TINT: f64 = 0.5;
 
@@ -117,23 +90,18 @@ pub fn normalize_method_name(name: &str) -> String {
     out
 }
 
-/// The report-wide colour for a method name, matched case- and
-/// separator-insensitively (see [`normalize_method_name`]).
-///
-/// Known methods get a fixed [`PALETTE`] entry: `GT` black, `PiDR`
-/// vermillion, `PiDR-EKF` reddish purple, `MoRPI-PINN` blue, `MoRPI-A` (and
-/// the paper's `MoRPI`) sky blue, `MoRPI-G` bluish green, `2D INS` (and
-/// `INS`) orange, the unaided-INS / closed-form reference yellow,
-/// `PiDR (transductive)` dark red, `PiDR (aided)` wine, `3D INS` olive,
-/// `EKF-NHC` dark teal, and the floors `stay-at-start` brown, `train-mean`
-/// grey, `motion-prior` navy. A name that starts with a known name followed
-/// by a space (`"PiDR rosbot [R1,R4]"`, a training of PiDR) takes that
-/// method's colour; any other name gets a deterministic colour derived from
-/// a hash of its normalised form. Figures still separate series whose
-/// colours come out too close (see [`figure_colors`]).
+/// The default colour of a series name, matched case- and
+/// separator-insensitively (see [`normalize_method_name`]): black for the
+/// ground truth ([`is_truth`]), otherwise a deterministic colour derived
+/// from a hash of the normalised name. This crate knows no methods: a
+/// caller with fixed method colours (the benchmarks' method registry) sets
+/// them on each series (`with_color`), and figures still separate series
+/// whose colours come out too close (see [`figure_colors`]).
 pub fn method_color(name: &str) -> Rgb {
-    let key = normalize_method_name(name);
-    known_index(&key).map_or_else(|| hashed_color(&key), |i| PALETTE[i])
+    if is_truth(name) {
+        return PALETTE[0];
+    }
+    hashed_color(&normalize_method_name(name))
 }
 
 /// The lighter tint of a method colour used for the paper's bars.
@@ -191,28 +159,6 @@ pub fn is_truth(name: &str) -> bool {
     )
 }
 
-fn exact_index(key: &str) -> Option<usize> {
-    METHODS
-        .iter()
-        .find(|(aliases, _)| aliases.contains(&key))
-        .map(|&(_, i)| i)
-}
-
-/// The exact alias, else the longest alias that `key` starts with at a
-/// separator (so `pidr-rosbot` is PiDR but `pidrx` is not).
-fn known_index(key: &str) -> Option<usize> {
-    exact_index(key).or_else(|| {
-        METHODS
-            .iter()
-            .flat_map(|&(aliases, i)| aliases.iter().map(move |a| (*a, i)))
-            .filter(|(a, _)| {
-                key.len() > a.len() && key.starts_with(a) && key[a.len()..].starts_with('-')
-            })
-            .max_by_key(|(a, _)| a.len())
-            .map(|(_, i)| i)
-    })
-}
-
 /// FNV-1a hash of the normalised name mapped to a hue; saturation and
 /// lightness are fixed so fallback colours stay readable on white.
 fn hashed_color(key: &str) -> Rgb {
@@ -263,31 +209,6 @@ mod tests {
         assert!(!is_truth("PiDR"));
     }
 
-    #[test]
-    fn method_color_distinguishes_all_known_methods() {
-        let names = [
-            "GT",
-            "2D INS",
-            "3D INS",
-            "MoRPI-A",
-            "MoRPI-G",
-            "MoRPI-PINN",
-            "PiDR",
-            "PiDR-EKF",
-            "PiDR (transductive)",
-            "PiDR (aided)",
-            "EKF-NHC",
-            "stay-at-start",
-            "train-mean",
-            "motion-prior",
-            "unaided-INS reference",
-        ];
-        let mut colors: Vec<Rgb> = names.iter().map(|n| method_color(n)).collect();
-        colors.sort_by_key(|c| (c.r, c.g, c.b));
-        colors.dedup();
-        assert_eq!(colors.len(), names.len());
-    }
-
     /// The closest Okabe–Ito pair (orange, yellow) is 21.72 apart; the
     /// extension was chosen not to come closer.
     const PALETTE_MIN_DELTA_E: f64 = 21.7;
@@ -308,17 +229,6 @@ mod tests {
     }
 
     #[test]
-    fn method_color_matches_a_known_prefix_at_a_separator() {
-        assert_eq!(method_color("PiDR rosbot [R1,R4]"), method_color("PiDR"));
-        assert_eq!(
-            method_color("MoRPI-PINN rosbot [R1,R4]"),
-            method_color("MoRPI-PINN")
-        );
-        assert_eq!(method_color("PiDR-EKF set-1"), method_color("PiDR-EKF"));
-        assert_ne!(method_color("PiDRx"), method_color("PiDR"));
-    }
-
-    #[test]
     fn figure_colors_separates_near_identical_preferences() {
         let near = [
             Rgb::new(177, 37, 65),
@@ -333,11 +243,7 @@ mod tests {
             }
         }
         // far-apart preferences are kept as they are
-        let far = [
-            method_color("PiDR"),
-            method_color("MoRPI-A"),
-            method_color("GT"),
-        ];
+        let far = [PALETTE[1], PALETTE[4], PALETTE[0]];
         assert_eq!(figure_colors(&far), far.to_vec());
     }
 
@@ -351,7 +257,7 @@ mod tests {
         ];
         let pref: Vec<Rgb> = names.iter().map(|n| method_color(n)).collect();
         let got = figure_colors(&pref);
-        assert_eq!(got[0], method_color("PiDR"));
+        assert_eq!(got[0], pref[0]);
         assert!(!got.contains(&Rgb::new(0, 0, 0)), "black is the truth's");
         let mut dedup = got.clone();
         dedup.sort_by_key(|c| (c.r, c.g, c.b));

@@ -7,7 +7,8 @@ use baselines::metrics::{
 };
 use serde::Serialize;
 
-/// The JSON printed by `evaluate`.
+/// The JSON printed by `evaluate`: every metric of [`crate::registry::METRICS`] under its id
+/// (a test checks the keys), with the plane, epochs, path length and coverage.
 #[derive(Debug, Serialize)]
 pub struct EvaluationReport {
     /// Horizontal (north, east) or 3D errors.
@@ -31,6 +32,11 @@ pub struct EvaluationReport {
 }
 
 impl EvaluationReport {
+    /// The value of metric `id` (one of [`crate::registry::METRICS`]).
+    pub fn metric(&self, id: &str) -> Option<f64> {
+        serde_json::to_value(self).ok()?.get(id)?.as_f64()
+    }
+
     /// From computed metrics.
     pub fn new(m: &TrajectoryMetrics, plane: ErrorPlane) -> Self {
         Self {
@@ -85,9 +91,38 @@ pub fn run(args: EvaluateArgs) -> Result<()> {
     } else {
         String::new()
     };
+    let metrics: Vec<String> = crate::registry::METRICS
+        .iter()
+        .map(|x| format!("{} {:.3} {}", x.name, (x.of_metrics)(&m), x.unit))
+        .collect();
     println!(
-        "PRMSE {:.3} m | MATE {:.3} m | FDE {:.3} m | TDE {:.2} % | D {:.2} m | {} epochs ({}{covered})",
-        r.prmse_m, r.mate_m, r.fde_m, r.tde_pct, r.path_length_m, r.epochs, r.plane
+        "{} | D {:.2} m | {} epochs ({}{covered})",
+        metrics.join(" | "),
+        r.path_length_m,
+        r.epochs,
+        r.plane
     );
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_json_holds_every_registry_metric_under_its_id() {
+        let m = TrajectoryMetrics {
+            prmse: 1.0,
+            mate: 2.0,
+            fde: 3.0,
+            tde_percent: 4.0,
+            path_length: 25.0,
+            series: vec![(0.0, 1.0)],
+            coverage: 1.0,
+        };
+        let r = EvaluationReport::new(&m, ErrorPlane::Horizontal);
+        for x in &crate::registry::METRICS {
+            assert_eq!(r.metric(x.id), Some((x.of_metrics)(&m)), "{}", x.id);
+        }
+    }
 }

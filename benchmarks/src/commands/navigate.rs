@@ -1,8 +1,9 @@
 //! `pidr-bench navigate`: one method on one IMU file.
 
-use crate::cli::{Method, NavigateArgs};
+use crate::cli::NavigateArgs;
+use crate::registry::NavigateInput;
 use anyhow::{bail, Context, Result};
-use nav::{ImuSample, Navigator, PoseSample};
+use nav::{ImuSample, PoseSample};
 
 /// The IMU samples from the first ground-truth epoch on (the navigator starts there), and the
 /// initial state (the first GT sample).
@@ -29,10 +30,12 @@ pub fn align_start(imu: &[ImuSample], gt: &[PoseSample]) -> Result<(Vec<ImuSampl
 /// Runs `navigate`.
 ///
 /// # Errors
-/// Bad files or config (named), a method failure, or a missing `--model` for learned methods.
+/// Bad files or config (named), a method failure, or a missing `--model` for methods that
+/// need one.
 pub fn run(args: NavigateArgs) -> Result<()> {
+    let method = crate::registry::builtin(&args.method)?;
     if args.show_config {
-        print!("{}", default_config(args.method)?);
+        print!("{}", (method.show_config)(method.id)?);
         return Ok(());
     }
     let (Some(imu_path), Some(gt_path), Some(out)) = (&args.imu, &args.gt, &args.out) else {
@@ -54,93 +57,17 @@ pub fn run(args: NavigateArgs) -> Result<()> {
         ),
         None => None,
     };
-    let solution = match args.method {
-        Method::Ins2d | Method::Ins3d | Method::MorpiA | Method::MorpiG | Method::EkfNhc => {
-            let spec = match &config_text {
-                Some(t) => baselines::BaselinesSpec::from_toml(t).with_context(|| {
-                    format!(
-                        "config {}",
-                        args.config
-                            .as_ref()
-                            .map(|p| p.display().to_string())
-                            .unwrap_or_default()
-                    )
-                })?,
-                None => baselines::BaselinesSpec::default(),
-            };
-            let config = spec.validate()?;
-            let method: baselines::Method = cli_name(args.method).parse()?;
-            let gain = match (args.method, &args.model) {
-                (Method::MorpiA | Method::MorpiG, Some(dir)) => {
-                    let fit = crate::commands::train::MorpiFit::load(dir)?;
-                    if fit.method != cli_name(args.method) {
-                        bail!(
-                            "--model {} holds a {} fit, not {}",
-                            dir.display(),
-                            fit.method,
-                            cli_name(args.method)
-                        );
-                    }
-                    Some(fit.gain)
-                }
-                (Method::MorpiA | Method::MorpiG, None) => bail!(
-                    "--method {m} needs --model MODEL_DIR with a gain fitted by `pidr-bench train --method {m} --dataset DATA --out MODEL_DIR`",
-                    m = cli_name(args.method)
-                ),
-                _ => None,
-            };
-            let mut nav = config.baseline(method, gain)?;
-            nav.navigate_checked(&imu, &initial)?
-        }
-        Method::Pidr | Method::PidrEkf | Method::MorpiPinn => {
-            let Some(model) = &args.model else {
-                bail!(
-                    "--method {} needs --model MODEL_DIR (from `pidr-bench train`)",
-                    cli_name(args.method)
-                );
-            };
-            crate::learned::navigate_with_model(
-                args.method,
-                model,
-                config_text.as_deref(),
-                &imu,
-                &initial,
-                &gt,
-            )?
-        }
+    let input = NavigateInput {
+        id: method.id,
+        imu: &imu,
+        initial: &initial,
+        gt: &gt,
+        config: config_text.as_deref().zip(args.config.as_deref()),
+        model: args.model.as_deref(),
     };
+    let solution = (method.navigate)(&input)?;
     let geodetic = solution.iter().all(|p| p.geodetic.is_some());
     write_poses_atomic(out, &solution, geodetic)
-}
-
-/// The `--config` file of `method` with every key at its default value (TOML).
-///
-/// # Errors
-/// Serialisation failures (none for the built-in defaults).
-pub fn default_config(method: Method) -> Result<String> {
-    let name = cli_name(method);
-    Ok(match method {
-        Method::Pidr | Method::MorpiPinn => format!(
-            "# {name} takes no --config: the model directory from `pidr-bench train --method {name}` holds the network and its settings\n"
-        ),
-        Method::PidrEkf => format!(
-            "# pidr-ekf: every key with its default\n{}",
-            toml::to_string(&pidr::PidrEkfSpec::default())?
-        ),
-        _ => {
-            let spec = toml::Value::try_from(baselines::BaselinesSpec::default())?;
-            let section = spec
-                .get(name)
-                .cloned()
-                .with_context(|| format!("no [{name}] section in the baselines config"))?;
-            let mut table = toml::Table::new();
-            table.insert(name.to_string(), section);
-            format!(
-                "# {name}: every key with its default (a baselines config; other methods' tables may sit beside it)\n{}",
-                toml::to_string(&table)?
-            )
-        }
-    })
 }
 
 /// Writes poses in the truth schema atomically (temporary sibling, then rename).
@@ -156,18 +83,4 @@ pub fn write_poses_atomic(
         sim::io::write_poses(tmp, poses, geodetic)
             .with_context(|| format!("writing {}", path.display()))
     })
-}
-
-/// The command-line name of a method.
-pub fn cli_name(m: Method) -> &'static str {
-    match m {
-        Method::Ins2d => "ins-2d",
-        Method::Ins3d => "ins-3d",
-        Method::MorpiA => "morpi-a",
-        Method::MorpiG => "morpi-g",
-        Method::EkfNhc => "ekf-nhc",
-        Method::Pidr => "pidr",
-        Method::PidrEkf => "pidr-ekf",
-        Method::MorpiPinn => "morpi-pinn",
-    }
 }

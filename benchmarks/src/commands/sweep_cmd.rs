@@ -8,44 +8,32 @@
 //! dataset does, a current added with the defaults where the dataset has none), `gt_rate_hz`, `collocation_points`,
 //! `lambda_data`, `lambda_phys`, `train_size` (first k training trajectories of the primary
 //! split), `max_epochs`, `inputs` (what the networks see: `all`, `time_only`, `no_time`, the
-//! ablation's controls). Methods: `ins` (2D INS on the robot, 3D INS on the AUV), `morpi-a`,
-//! `morpi-g`, `ekf-nhc`, `morpi-pinn`, `pidr`, and the floors `stay-at-start`, `train-mean`,
-//! `motion-prior` (`baselines::floors`), and the ids of the profile's outside methods
+//! ablation's controls). Methods: every id of the registry ([`crate::registry::BUILTIN`]: the
+//! floors, the baselines, the learned methods) and the ids of the profile's outside methods
 //! (`[[external]]`, see [`crate::external`]). Each run simulates the base dataset with its own
 //! seed, trains what it needs and scores every method on the primary split's test trajectories;
 //! rows are the test-set means of `prmse_m`, `mate_m`, `fde_m`, `tde_pct`.
 
 use crate::cli::{MergeArgs, SweepArgs};
 use crate::experiments::data::{simulate_records, TrajectoryRecord};
-use crate::experiments::methods::{
-    calibrate_morpi, names, run_baseline, run_floor, run_model, Evaluation,
-};
+use crate::experiments::methods::Evaluation;
+use crate::registry::{MethodContext, Split};
 use crate::experiments::profile::Profile;
 use crate::experiments::study::hex;
 use crate::sweep::{
     self, ParamKind, ResultRow, RunPoint, SweepOptions, SweepSchema, SweepSpecFile,
 };
 use anyhow::{bail, Context, Result};
-use baselines::Method;
 use pidr::ModelKind;
+use std::sync::Arc;
 use sha2::{Digest, Sha256};
-
-/// Methods a sweep may name (the floors included: a curve means something only beside them).
-pub const METHODS: [&str; 9] = [
-    "ins",
-    "morpi-a",
-    "morpi-g",
-    "ekf-nhc",
-    "morpi-pinn",
-    "pidr",
-    "stay-at-start",
-    "train-mean",
-    "motion-prior",
-];
 
 /// The parameter schema of study sweeps.
 pub fn schema() -> SweepSchema {
-    SweepSchema::new(&sim::datasets::dataset_names(), &METHODS)
+    SweepSchema::new(
+        &sim::datasets::dataset_names(),
+        &crate::registry::builtin_ids(),
+    )
         .with_param("error_scale", ParamKind::float(0.0, 100.0))
         .with_param("current_mps", ParamKind::float(0.0, 5.0))
         .with_param("noise_scale", ParamKind::float(0.0, 100.0))
@@ -174,13 +162,10 @@ fn rows_of(method: &str, evals: &[Evaluation], failed: usize) -> Vec<ResultRow> 
     if failed > 0 || evals.is_empty() {
         return rows;
     }
-    let mean = |f: fn(&Evaluation) -> f64| evals.iter().map(f).sum::<f64>() / evals.len() as f64;
-    rows.extend([
-        ResultRow::new(method, "prmse_m", mean(|e| e.prmse_m)),
-        ResultRow::new(method, "mate_m", mean(|e| e.mate_m)),
-        ResultRow::new(method, "fde_m", mean(|e| e.fde_m)),
-        ResultRow::new(method, "tde_pct", mean(|e| e.tde_pct)),
-    ]);
+    rows.extend(crate::registry::METRICS.iter().map(|m| {
+        let mean = evals.iter().map(m.of).sum::<f64>() / evals.len() as f64;
+        ResultRow::new(method, m.id, mean)
+    }));
     rows
 }
 
@@ -192,70 +177,68 @@ fn split_failures(results: Vec<Result<Evaluation>>) -> (Vec<Evaluation>, usize) 
     (evals, failed)
 }
 
+/// What a sweep point gives a method of the registry: the profile's settings, and networks
+/// trained with the point's settings and seed (one per kind, shared by PiDR and PiDR-EKF).
+struct SweepContext<'a> {
+    profile: &'a Profile,
+    run: &'a RunPoint,
+    models: Vec<(ModelKind, Arc<pidr::TrainedModel>)>,
+}
+
+impl MethodContext for SweepContext<'_> {
+    fn baselines(&self) -> &baselines::BaselinesConfig {
+        &self.profile.baselines
+    }
+
+    fn pidr_ekf(&self) -> &str {
+        &self.profile.pidr_ekf
+    }
+
+    fn network(&mut self, kind: ModelKind, split: &Split) -> Result<Arc<pidr::TrainedModel>> {
+        if let Some((_, m)) = self.models.iter().find(|(k, _)| *k == kind) {
+            return Ok(m.clone());
+        }
+        let base = match kind {
+            ModelKind::Pidr => &self.profile.pidr,
+            ModelKind::MorpiPinn => &self.profile.morpi_pinn,
+        };
+        let config = pidr_config(base, self.run)?;
+        let data = split
+            .train
+            .iter()
+            .map(|r| r.training_data())
+            .collect::<Result<Vec<_>>>()?;
+        let (model, _) = pidr::train(&config, kind, &data, |_| {})?;
+        let model = Arc::new(model);
+        self.models.push((kind, model.clone()));
+        Ok(model)
+    }
+}
+
 /// One sweep run: simulate, train what is needed, score every requested method.
 ///
 /// # Errors
 /// Any failure of the run, naming the run point.
 pub fn run_point(base: &str, profile: &Profile, run: &RunPoint) -> Result<Vec<ResultRow>> {
     let (train, test) = run_records(base, run)?;
-    let cfg = profile.baselines;
+    let split = Split {
+        dataset: base,
+        train: &train,
+        test: &test,
+    };
+    let mut ctx = SweepContext {
+        profile,
+        run,
+        models: Vec::new(),
+    };
     let mut rows = Vec::new();
     for m in &run.methods {
-        let (evals, failed): (Vec<Evaluation>, usize) = match m.as_str() {
-            "ins" => {
-                let method = match sim::datasets::dataset(base)?.platform {
-                    sim::datasets::Platform::Robot => Method::Ins2d,
-                    sim::datasets::Platform::Auv => Method::Ins3d,
-                };
-                let evals = test
-                    .iter()
-                    .map(|r| run_baseline(&cfg, method, m, None, r))
-                    .collect::<Result<_>>()?;
-                (evals, 0)
-            }
-            "morpi-a" | "morpi-g" => {
-                let method: Method = m.parse()?;
-                let refs: Vec<&TrajectoryRecord> = train.iter().collect();
-                match calibrate_morpi(&cfg, method, &refs) {
-                    Ok(c) => split_failures(
-                        test.iter()
-                            .map(|r| run_baseline(&cfg, method, m, Some(c.gain), r))
-                            .collect(),
-                    ),
-                    Err(_) => (Vec::new(), test.len()),
-                }
-            }
-            "ekf-nhc" => split_failures(
-                test.iter()
-                    .map(|r| run_baseline(&cfg, Method::EkfNhc, m, None, r))
-                    .collect(),
-            ),
-            "morpi-pinn" | "pidr" => {
-                let (kind, base_cfg) = if m == "pidr" {
-                    (ModelKind::Pidr, &profile.pidr)
-                } else {
-                    (ModelKind::MorpiPinn, &profile.morpi_pinn)
-                };
-                let config = pidr_config(base_cfg, run)?;
-                let data = train
-                    .iter()
-                    .map(|r| r.training_data())
-                    .collect::<Result<Vec<_>>>()?;
-                let (model, _) = pidr::train(&config, kind, &data, |_| {})?;
-                let evals = test
-                    .iter()
-                    .map(|r| run_model(&model, m, r))
-                    .collect::<Result<_>>()?;
-                (evals, 0)
-            }
-            floor if names::is_floor(floor) => {
-                let refs: Vec<&TrajectoryRecord> = train.iter().collect();
-                split_failures(test.iter().map(|r| run_floor(floor, &refs, r)).collect())
-            }
-            other => match profile.externals.iter().find(|e| e.id == other) {
-                // an outside method of the profile: trained and run in a scratch folder
+        let (evals, failed) = match profile.registry.get(m)?.builtin {
+            Some(info) => split_failures((info.run)(&mut ctx, &split)?),
+            // an outside method of the profile: trained and run in a scratch folder
+            None => match profile.externals.iter().find(|e| &e.id == m) {
                 Some(ext) => split_failures(run_external(ext, &train, &test, run.seed)),
-                None => bail!("unknown method {other}"),
+                None => bail!("unknown method {m}"),
             },
         };
         rows.extend(rows_of(m, &evals, failed));
@@ -293,10 +276,8 @@ fn run_external(
 
 /// The sweep schema with the profile's outside methods added to the method list.
 fn schema_with(profile: &Profile) -> SweepSchema {
-    let mut methods: Vec<String> = METHODS.iter().map(|m| m.to_string()).collect();
-    methods.extend(profile.externals.iter().map(|e| e.id.clone()));
     let base = schema();
-    let mut s = SweepSchema::new(&base.bases, &methods);
+    let mut s = SweepSchema::new(&base.bases, &profile.registry.ids());
     s.params = base.params;
     s
 }
@@ -420,9 +401,13 @@ pub fn sweep_charts(
                     .map(|(m, h)| (m - h).max(m * 1e-3))
                     .collect();
                 let hi: Vec<f64> = y.iter().zip(&half).map(|(m, h)| m + h).collect();
-                chart = chart
-                    .with_band(reports::Band::new(&label, x.clone(), lo, hi))
-                    .with_series(reports::Series::new(&label, x, y));
+                let mut band = reports::Band::new(&label, x.clone(), lo, hi);
+                let mut curve = reports::Series::new(&label, x, y);
+                if let Some(c) = crate::registry::colour_of(&c.method) {
+                    band = band.with_color(c);
+                    curve = curve.with_color(c);
+                }
+                chart = chart.with_band(band).with_series(curve);
                 any = true;
             }
             if any {

@@ -2,7 +2,8 @@
 //! loss-curve CSV and, for PiDR, the PiDR-EKF measurement noise beside the checkpoint; or the
 //! gain of MoRPI-A / MoRPI-G fitted on the dataset's training trajectories (`morpi.json`).
 
-use crate::cli::{TrainArgs, TrainMethod};
+use crate::cli::TrainArgs;
+use crate::registry::Fit;
 use crate::experiments::data::{load_dataset, TrajectoryRecord};
 use crate::output::{OutputDir, Reuse};
 use anyhow::{bail, Context, Result};
@@ -112,10 +113,11 @@ fn from_dataset_dir(dir: &Path, train: &[String]) -> Result<Vec<TrajectoryData>>
 /// A bad dataset, config or trajectory name (named), or a training failure (NaN loss names the
 /// step).
 pub fn run(args: TrainArgs) -> Result<()> {
-    let morpi = matches!(args.method, TrainMethod::MorpiA | TrainMethod::MorpiG);
+    let fit = crate::registry::builtin(&args.method)?.fit;
+    let network = matches!(fit, Fit::Network(_));
     let mut config = match &args.config {
-        // MoRPI reads a baselines config (in fit_morpi)
-        Some(_) if morpi => PidrConfig::paper(),
+        // MoRPI reads a baselines config (in fit_morpi); a floor takes none
+        Some(_) if !network => PidrConfig::paper(),
         Some(p) => PidrConfig::from_toml_str(
             &std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?,
         )
@@ -142,12 +144,19 @@ pub fn run(args: TrainArgs) -> Result<()> {
     } else {
         built_in(&args.dataset, &args.train, args.seed)?
     };
-    let kind = match args.method {
-        TrainMethod::Pidr => ModelKind::Pidr,
-        TrainMethod::MorpiPinn => ModelKind::MorpiPinn,
-        TrainMethod::MorpiA | TrainMethod::MorpiG => {
-            return fit_morpi(&args, &inputs, &data, platform_of(path, &args.dataset));
+    let kind = match fit {
+        Fit::Network(kind) => kind,
+        Fit::MorpiGain(method) => {
+            return fit_morpi(
+                &args,
+                method,
+                &inputs,
+                &data,
+                platform_of(path, &args.dataset),
+            );
         }
+        Fit::FloorGt => return store_floor(&args, &inputs, &data),
+        Fit::Nothing => bail!("{} has nothing to train", args.method),
     };
     let bar = if std::io::stderr().is_terminal() {
         ProgressBar::new(config.training.max_epochs as u64)
@@ -271,14 +280,12 @@ fn platform_of(path: &Path, name: &str) -> sim::datasets::Platform {
 /// platform's plane) and stores it with the training list in `args.out`.
 fn fit_morpi(
     args: &TrainArgs,
+    method: baselines::Method,
     inputs: &[&Path],
     data: &[TrajectoryData],
     platform: sim::datasets::Platform,
 ) -> Result<()> {
-    let (method, name) = match args.method {
-        TrainMethod::MorpiA => (baselines::Method::MorpiA, "morpi-a"),
-        _ => (baselines::Method::MorpiG, "morpi-g"),
-    };
+    let name = args.method.as_str();
     let spec = match &args.config {
         Some(p) => baselines::BaselinesSpec::from_toml(
             &std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?,
@@ -334,6 +341,111 @@ fn fit_morpi(
         "fitted {name} on {} trajectories: gain {:.6}; model in {}",
         data.len(),
         fit.gain,
+        args.out.display()
+    );
+    Ok(())
+}
+
+/// The file a floor's fit is stored in, beside `floor-gt-<k>.csv`, one per training run.
+pub const FLOOR_FILE: &str = "floor.json";
+
+/// The format tag of [`FloorFit`].
+pub const FLOOR_FORMAT: &str = "pidr-bench-floor-v1";
+
+/// A stored floor fit (`floor.json`): the training runs whose GT `train-mean` averages and
+/// `motion-prior` takes its speed from; their GT lies beside it (the fit is redone from it,
+/// exactly as the study fits it).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FloorFit {
+    /// Format tag.
+    pub format: String,
+    /// `train-mean` or `motion-prior`.
+    pub method: String,
+    /// The training trajectories, in the order of their GT files.
+    pub training: Vec<String>,
+}
+
+impl FloorFit {
+    /// Reads `dir/floor.json`.
+    ///
+    /// # Errors
+    /// A missing, unreadable or malformed file, or another format, naming the file.
+    pub fn load(dir: &Path) -> Result<Self> {
+        let path = dir.join(FLOOR_FILE);
+        let text = std::fs::read_to_string(&path).with_context(|| {
+            format!(
+                "reading {} (a floor from `pidr-bench train --method train-mean|motion-prior`)",
+                path.display()
+            )
+        })?;
+        let fit: Self =
+            serde_json::from_str(&text).with_context(|| format!("parsing {}", path.display()))?;
+        if fit.format != FLOOR_FORMAT || fit.training.is_empty() {
+            bail!(
+                "{}: format '{}' with {} training runs: expected format {FLOOR_FORMAT} and at least one run",
+                path.display(),
+                fit.format,
+                fit.training.len()
+            );
+        }
+        Ok(fit)
+    }
+
+    /// The file of the `k`-th training run's GT.
+    pub fn gt_file(k: usize) -> String {
+        format!("floor-gt-{k}.csv")
+    }
+
+    /// The training runs' GT, read from `dir`.
+    ///
+    /// # Errors
+    /// A missing or malformed file, named.
+    pub fn read_gt(&self, dir: &Path) -> Result<Vec<Vec<PoseSample>>> {
+        (0..self.training.len())
+            .map(|k| {
+                let p = dir.join(Self::gt_file(k));
+                sim::io::read_poses(&p).with_context(|| format!("reading {}", p.display()))
+            })
+            .collect()
+    }
+}
+
+/// Stores the training runs' GT of a floor (`train-mean`, `motion-prior`) in `args.out`.
+fn store_floor(args: &TrainArgs, inputs: &[&Path], data: &[TrajectoryData]) -> Result<()> {
+    if data.iter().any(|d| d.gt.is_empty()) {
+        bail!("{}: a training run without GT", args.dataset);
+    }
+    let stored = FloorFit {
+        format: FLOOR_FORMAT.into(),
+        method: args.method.clone(),
+        training: data.iter().map(|d| d.name.clone()).collect(),
+    };
+    let dir = OutputDir::claim(
+        &args.out,
+        "train",
+        Reuse::Replace { force: args.force },
+        inputs,
+    )?;
+    let staging = dir.staging()?.to_path_buf();
+    for (k, d) in data.iter().enumerate() {
+        let p = staging.join(FloorFit::gt_file(k));
+        sim::io::write_poses(&p, &d.gt, d.gt.iter().all(|g| g.geodetic.is_some()))
+            .with_context(|| format!("writing {}", p.display()))?;
+    }
+    crate::atomic::write_file(
+        &staging.join(FLOOR_FILE),
+        (serde_json::to_string_pretty(&stored)? + "\n").as_bytes(),
+    )?;
+    let mut details = serde_json::Map::new();
+    details.insert("method".into(), args.method.clone().into());
+    details.insert("dataset".into(), args.dataset.clone().into());
+    details.insert("crate_version".into(), env!("CARGO_PKG_VERSION").into());
+    dir.commit(details)?;
+    eprintln!(
+        "stored the GT of {} training trajectories for {}; model in {}",
+        data.len(),
+        args.method,
         args.out.display()
     );
     Ok(())

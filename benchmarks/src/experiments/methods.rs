@@ -12,44 +12,7 @@ use serde::{Deserialize, Serialize};
 /// Most points kept per plotted series (tracks and ATE curves are thinned to this).
 pub const MAX_PLOT_POINTS: usize = 1500;
 
-/// Display names of the methods, as in the paper's tables.
-pub mod names {
-    /// Planar INS.
-    pub const INS_2D: &str = "2D INS";
-    /// 3D INS.
-    pub const INS_3D: &str = "3D INS";
-    /// MoRPI, accelerometer variant.
-    pub const MORPI_A: &str = "MoRPI-A";
-    /// MoRPI, gyro variant.
-    pub const MORPI_G: &str = "MoRPI-G";
-    /// Aided EKF baseline (NHC + ZUPT).
-    pub const EKF_NHC: &str = "EKF-NHC";
-    /// MoRPI-PINN (re-derivation).
-    pub const MORPI_PINN: &str = "MoRPI-PINN";
-    /// PiDR.
-    pub const PIDR: &str = "PiDR";
-    /// PiDR-EKF.
-    pub const PIDR_EKF: &str = "PiDR-EKF";
-    /// Closed-form physical reference.
-    pub const INS_REFERENCE: &str = "unaided-INS reference";
-    /// Floor: the first GT pose held.
-    pub const STAY_AT_START: &str = "stay-at-start";
-    /// Floor: the mean of the training runs' GT at the same time since start.
-    pub const TRAIN_MEAN: &str = "train-mean";
-    /// Floor: gyro attitude times the training runs' mean speed.
-    pub const MOTION_PRIOR: &str = "motion-prior";
-    /// Every floor (see `baselines::floors`).
-    pub const FLOORS: [&str; 3] = [STAY_AT_START, TRAIN_MEAN, MOTION_PRIOR];
-    /// Whether a method is a floor.
-    pub fn is_floor(method: &str) -> bool {
-        FLOORS.contains(&method)
-    }
-    /// Whether a method outputs one independent position per epoch (a pointwise network),
-    /// so its track is drawn as points rather than a line.
-    pub fn is_pointwise(method: &str) -> bool {
-        method == PIDR || method == MORPI_PINN
-    }
-}
+pub use crate::registry::names;
 
 /// The score of one method on one trajectory, with thinned series for figures.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
@@ -284,7 +247,7 @@ pub fn run_navigator(
     score(display, rec, &est)
 }
 
-/// The floor `floor` (one of [`names::FLOORS`]) fitted on `train` (their GT only) and scored
+/// The floor `floor` (the display name of a floor of [`crate::registry::BUILTIN`]) fitted on `train` (their GT only) and scored
 /// on `rec`.
 ///
 /// # Errors
@@ -302,19 +265,19 @@ pub fn run_floor(
         names::MOTION_PRIOR => run_navigator(&mut MotionPrior::fit(&gts)?, floor, rec),
         other => anyhow::bail!(
             "unknown floor {other}; floors: {}",
-            names::FLOORS.join(", ")
+            crate::registry::floor_names().join(", ")
         ),
     }
 }
 
-/// Every floor fitted on `train` and scored on `rec`, in [`names::FLOORS`] order.
+/// Every floor fitted on `train` and scored on `rec`, in registry order.
 pub fn run_floors(
     train: &[&TrajectoryRecord],
     rec: &TrajectoryRecord,
 ) -> Vec<(&'static str, Result<Evaluation>)> {
-    names::FLOORS
-        .iter()
-        .map(|f| (*f, run_floor(f, train, rec)))
+    crate::registry::floor_names()
+        .into_iter()
+        .map(|f| (f, run_floor(f, train, rec)))
         .collect()
 }
 
@@ -331,4 +294,209 @@ pub fn run_model(
         .predict(&rec.imu)
         .with_context(|| format!("{display} on {}", rec.name))?;
     score(display, rec, &est)
+}
+
+// ---------------------------------------------------------------------------------------
+// The registry's entry points of the baselines and floors (see `crate::registry`).
+
+use crate::registry::{Cells, MethodContext, NavigateInput, Split};
+
+/// A baseline without fitted parameters on every test record.
+fn baseline_cells(ctx: &dyn MethodContext, split: &Split, method: Method, display: &str) -> Cells {
+    let cfg = *ctx.baselines();
+    Ok(split
+        .test
+        .iter()
+        .map(|r| run_baseline(&cfg, method, display, None, r))
+        .collect())
+}
+
+/// MoRPI: the gain fitted on the training records, then every test record (a failed
+/// calibration fails every cell, naming the training set).
+fn morpi_cells(ctx: &dyn MethodContext, split: &Split, method: Method, display: &str) -> Cells {
+    let cfg = *ctx.baselines();
+    let refs: Vec<&TrajectoryRecord> = split.train.iter().collect();
+    let gain = calibrate_morpi(&cfg, method, &refs).map(|c| c.gain);
+    let train: Vec<&str> = split.train.iter().map(|r| r.name.as_str()).collect();
+    Ok(split
+        .test
+        .iter()
+        .map(|r| match &gain {
+            Ok(k) => run_baseline(&cfg, method, display, Some(*k), r),
+            Err(e) => Err(anyhow::anyhow!("{e:#}"))
+                .with_context(|| format!("calibration on {}", train.join(", "))),
+        })
+        .collect())
+}
+
+/// Registry entry of `ins-2d`.
+///
+/// # Errors
+/// None at this level: every record's failure is its cell.
+pub fn run_ins_2d(ctx: &mut dyn MethodContext, split: &Split) -> Cells {
+    baseline_cells(ctx, split, Method::Ins2d, names::INS_2D)
+}
+
+/// Registry entry of `ins-3d`.
+///
+/// # Errors
+/// None at this level: every record's failure is its cell.
+pub fn run_ins_3d(ctx: &mut dyn MethodContext, split: &Split) -> Cells {
+    baseline_cells(ctx, split, Method::Ins3d, names::INS_3D)
+}
+
+/// Registry entry of `morpi-a`.
+///
+/// # Errors
+/// None at this level: every record's failure is its cell.
+pub fn run_morpi_a(ctx: &mut dyn MethodContext, split: &Split) -> Cells {
+    morpi_cells(ctx, split, Method::MorpiA, names::MORPI_A)
+}
+
+/// Registry entry of `morpi-g`.
+///
+/// # Errors
+/// None at this level: every record's failure is its cell.
+pub fn run_morpi_g(ctx: &mut dyn MethodContext, split: &Split) -> Cells {
+    morpi_cells(ctx, split, Method::MorpiG, names::MORPI_G)
+}
+
+/// Registry entry of `ekf-nhc` (with its consistency).
+///
+/// # Errors
+/// None at this level: every record's failure is its cell.
+pub fn run_ekf_nhc_split(ctx: &mut dyn MethodContext, split: &Split) -> Cells {
+    let cfg = *ctx.baselines();
+    Ok(split.test.iter().map(|r| run_ekf_nhc(&cfg, r)).collect())
+}
+
+fn floor_cells(split: &Split, floor: &str) -> Cells {
+    let refs: Vec<&TrajectoryRecord> = split.train.iter().collect();
+    Ok(split
+        .test
+        .iter()
+        .map(|r| run_floor(floor, &refs, r))
+        .collect())
+}
+
+/// Registry entry of `stay-at-start`.
+///
+/// # Errors
+/// None at this level: every record's failure is its cell.
+pub fn run_stay_at_start(_: &mut dyn MethodContext, split: &Split) -> Cells {
+    floor_cells(split, names::STAY_AT_START)
+}
+
+/// Registry entry of `train-mean`.
+///
+/// # Errors
+/// None at this level: every record's failure is its cell.
+pub fn run_train_mean(_: &mut dyn MethodContext, split: &Split) -> Cells {
+    floor_cells(split, names::TRAIN_MEAN)
+}
+
+/// Registry entry of `motion-prior`.
+///
+/// # Errors
+/// None at this level: every record's failure is its cell.
+pub fn run_motion_prior(_: &mut dyn MethodContext, split: &Split) -> Cells {
+    floor_cells(split, names::MOTION_PRIOR)
+}
+
+/// `navigate` with a baseline: the `--config` file is a baselines config (the method's
+/// `[<id>]` table), `--model` the MoRPI gain from `train`.
+///
+/// # Errors
+/// A bad config (named), a MoRPI method without or with the wrong `--model`, navigation
+/// failures.
+pub fn navigate_baseline(input: &NavigateInput) -> Result<nav::Trajectory> {
+    let spec = match input.config {
+        Some((text, path)) => baselines::BaselinesSpec::from_toml(text)
+            .with_context(|| format!("config {}", path.display()))?,
+        None => baselines::BaselinesSpec::default(),
+    };
+    let config = spec.validate()?;
+    let method: Method = input.id.parse()?;
+    let morpi = matches!(method, Method::MorpiA | Method::MorpiG);
+    let gain = match (morpi, input.model) {
+        (true, Some(dir)) => {
+            let fit = crate::commands::train::MorpiFit::load(dir)?;
+            if fit.method != input.id {
+                anyhow::bail!(
+                    "--model {} holds a {} fit, not {}",
+                    dir.display(),
+                    fit.method,
+                    input.id
+                );
+            }
+            Some(fit.gain)
+        }
+        (true, None) => anyhow::bail!(
+            "--method {m} needs --model MODEL_DIR with a gain fitted by `pidr-bench train --method {m} --dataset DATA --out MODEL_DIR`",
+            m = input.id
+        ),
+        (false, _) => None,
+    };
+    let mut nav = config.baseline(method, gain)?;
+    Ok(nav.navigate_checked(input.imu, input.initial)?)
+}
+
+/// `navigate` with a floor: `stay-at-start` needs nothing, `train-mean` and `motion-prior`
+/// the training GT stored by `train --method <floor>` (`--model`).
+///
+/// # Errors
+/// A missing or mismatched `--model`, navigation failures.
+pub fn navigate_floor(input: &NavigateInput) -> Result<nav::Trajectory> {
+    use baselines::floors::{MotionPrior, StayAtStart, TrainMean};
+    if input.id == "stay-at-start" {
+        return Ok(StayAtStart.navigate_checked(input.imu, input.initial)?);
+    }
+    let Some(dir) = input.model else {
+        anyhow::bail!(
+            "--method {m} needs --model MODEL_DIR with the training GT stored by `pidr-bench train --method {m} --dataset DATA --out MODEL_DIR`",
+            m = input.id
+        );
+    };
+    let fit = crate::commands::train::FloorFit::load(dir)?;
+    if fit.method != input.id {
+        anyhow::bail!(
+            "--model {} holds a {} fit, not {}",
+            dir.display(),
+            fit.method,
+            input.id
+        );
+    }
+    let gts = fit.read_gt(dir)?;
+    let refs: Vec<&[PoseSample]> = gts.iter().map(Vec::as_slice).collect();
+    Ok(match input.id {
+        "train-mean" => TrainMean::fit(&refs)?.navigate_checked(input.imu, input.initial)?,
+        _ => MotionPrior::fit(&refs)?.navigate_checked(input.imu, input.initial)?,
+    })
+}
+
+/// `--show-config` of a method without settings.
+///
+/// # Errors
+/// None.
+pub fn no_config(id: &str) -> Result<String> {
+    Ok(format!("# {id} takes no --config\n"))
+}
+
+/// `--show-config` of a baseline: its table of the baselines config, every key at its
+/// default.
+///
+/// # Errors
+/// Serialisation failures (none for the built-in defaults).
+pub fn baseline_config(id: &str) -> Result<String> {
+    let spec = toml::Value::try_from(baselines::BaselinesSpec::default())?;
+    let section = spec
+        .get(id)
+        .cloned()
+        .with_context(|| format!("no [{id}] section in the baselines config"))?;
+    let mut table = toml::Table::new();
+    table.insert(id.to_string(), section);
+    Ok(format!(
+        "# {id}: every key with its default (a baselines config; other methods' tables may sit beside it)\n{}",
+        toml::to_string(&table)?
+    ))
 }

@@ -3,16 +3,15 @@
 //! failure of the study.
 
 use super::data::{simulate_records, TrajectoryRecord};
-use super::methods::{
-    calibrate_morpi, names, run_baseline, run_ekf_nhc, run_floors, run_model, track_of, Evaluation,
-};
+use super::methods::{names, run_floors, run_model, track_of, Evaluation};
+use crate::registry::{Cells, MethodContext, Split};
 use super::reference::reference_curve;
 use super::results::{Group, PartResults};
 use super::study::Study;
 use anyhow::{Context, Result};
-use baselines::Method;
 use pidr::{ModelKind, Variant};
 use std::collections::BTreeMap;
+use std::sync::Arc;
 use std::time::Instant;
 
 fn new_part(part: &str, title: &str, dataset: &str) -> PartResults {
@@ -69,14 +68,43 @@ fn add_tracks(part: &mut PartResults, recs: &[TrajectoryRecord]) {
     }
 }
 
-/// Every method: the filter of the study's parts.
-fn all_methods(_: &str) -> bool {
-    true
+/// What the study's parts give a method of the registry: the profile's settings, and
+/// networks trained through the study's cache (each training recorded once in the part).
+struct StudyContext<'a> {
+    study: &'a mut Study,
+    part: &'a mut PartResults,
+    models: Vec<(ModelKind, Arc<pidr::TrainedModel>)>,
 }
 
-/// Runs the baselines, MoRPI-PINN, PiDR, PiDR-EKF and the profile's outside methods of one
-/// split, those (by display name) that `wanted` accepts, and returns its group; the floors
-/// always run.
+impl MethodContext for StudyContext<'_> {
+    fn baselines(&self) -> &baselines::BaselinesConfig {
+        &self.study.profile.baselines
+    }
+
+    fn pidr_ekf(&self) -> &str {
+        &self.study.profile.pidr_ekf
+    }
+
+    fn network(&mut self, kind: ModelKind, split: &Split) -> Result<Arc<pidr::TrainedModel>> {
+        if let Some((_, m)) = self.models.iter().find(|(k, _)| *k == kind) {
+            return Ok(m.clone());
+        }
+        let (name, config) = match kind {
+            ModelKind::Pidr => (names::PIDR, self.study.profile.pidr.clone()),
+            ModelKind::MorpiPinn => (names::MORPI_PINN, self.study.profile.morpi_pinn.clone()),
+        };
+        let label = format!("{name} {} [{}]", split.dataset, split.train_names());
+        let (model, rec) = self.study.train(&label, kind, &config, split.train)?;
+        self.part.trainings.push(rec);
+        self.models.push((kind, model.clone()));
+        Ok(model)
+    }
+}
+
+/// Runs the methods `methods` (registry ids, in registry order; the floors among them) of one
+/// split and returns its group: built-in methods through their registry entries, the
+/// profile's outside methods as commands. A method that fails on a trajectory is a failed
+/// cell with a note; a training that fails stops the study.
 #[allow(clippy::too_many_arguments)]
 fn evaluate_methods(
     study: &mut Study,
@@ -85,100 +113,45 @@ fn evaluate_methods(
     group_name: &str,
     train: &[TrajectoryRecord],
     test: &[TrajectoryRecord],
-    ins: (Method, &str),
-    with_ekf_nhc: bool,
-    wanted: &dyn Fn(&str) -> bool,
+    methods: &[String],
 ) -> Result<Group> {
-    let cfg = study.profile.baselines;
     let mut g = Group::new(group_name, names_of(train), names_of(test));
-    push_floors(&mut g, &mut part.notes, train, test);
-    let train_refs: Vec<&TrajectoryRecord> = train.iter().collect();
-    let gains: Vec<(Method, &str, Result<f64>)> = [
-        (Method::MorpiA, names::MORPI_A),
-        (Method::MorpiG, names::MORPI_G),
-    ]
-    .into_iter()
-    .filter(|(_, n)| wanted(n))
-    .map(|(m, n)| (m, n, calibrate_morpi(&cfg, m, &train_refs).map(|c| c.gain)))
-    .collect();
-    for rec in test {
-        if wanted(ins.1) {
-            push(
-                &mut g,
-                &mut part.notes,
-                ins.1,
-                &rec.name,
-                run_baseline(&cfg, ins.0, ins.1, None, rec),
-            );
-        }
-        for (m, n, gain) in &gains {
-            let r = match gain {
-                Ok(k) => run_baseline(&cfg, *m, n, Some(*k), rec),
-                Err(e) => Err(anyhow::anyhow!("{e:#}"))
-                    .with_context(|| format!("calibration on {}", g.train.join(", "))),
-            };
-            push(&mut g, &mut part.notes, n, &rec.name, r);
-        }
-        if with_ekf_nhc && wanted(names::EKF_NHC) {
-            push(
-                &mut g,
-                &mut part.notes,
-                names::EKF_NHC,
-                &rec.name,
-                run_ekf_nhc(&cfg, rec),
-            );
+    let split = Split {
+        dataset,
+        train,
+        test,
+    };
+    let registry = study.profile.registry.clone();
+    let mut ctx = StudyContext {
+        study,
+        part,
+        models: Vec::new(),
+    };
+    for id in registry.with_floors(methods) {
+        let entry = registry.get(&id)?;
+        let cells = match entry.builtin {
+            Some(m) => (m.run)(&mut ctx, &split)?,
+            None => external_cells(ctx.study, &id, &split)?,
+        };
+        for (rec, r) in test.iter().zip(cells) {
+            push(&mut g, &mut ctx.part.notes, &entry.display, &rec.name, r);
         }
     }
-    if wanted(names::MORPI_PINN) {
-        let label = format!("MoRPI-PINN {dataset} [{}]", g.train.join(","));
-        let mp = study.profile.morpi_pinn.clone();
-        let (pinn, rec_pinn) = study.train(&label, ModelKind::MorpiPinn, &mp, train)?;
-        part.trainings.push(rec_pinn);
-        for rec in test {
-            push(
-                &mut g,
-                &mut part.notes,
-                names::MORPI_PINN,
-                &rec.name,
-                run_model(&pinn, names::MORPI_PINN, rec),
-            );
-        }
-    }
-    if wanted(names::PIDR) || wanted(names::PIDR_EKF) {
-        let label = format!("PiDR {dataset} [{}]", g.train.join(","));
-        let pc = study.profile.pidr.clone();
-        let (model, rec_pidr) = study.train(&label, ModelKind::Pidr, &pc, train)?;
-        part.trainings.push(rec_pidr);
-        let noise = crate::learned::pidr_ekf_noise(&model, train);
-        for rec in test {
-            if wanted(names::PIDR) {
-                push(
-                    &mut g,
-                    &mut part.notes,
-                    names::PIDR,
-                    &rec.name,
-                    run_model(&model, names::PIDR, rec),
-                );
-            }
-            if wanted(names::PIDR_EKF) {
-                push(
-                    &mut g,
-                    &mut part.notes,
-                    names::PIDR_EKF,
-                    &rec.name,
-                    crate::learned::run_pidr_ekf(&model, &study.profile.pidr_ekf, &noise, rec),
-                );
-            }
-        }
-    }
-    // outside methods, trained on the same split and scored like the built-in ones; a
-    // failure (exit status, timeout, bad output) is a failed cell with the command's stderr
-    for ext in study.profile.externals.clone() {
-        if !wanted(&ext.name) {
-            continue;
-        }
-        let model = study.external_model(&ext, train);
-        for rec in test {
+    Ok(g)
+}
+
+/// An outside method trained on the split (cached by the study) and run on every test
+/// record; a failure (exit status, timeout, bad output) is a failed cell with the command's
+/// stderr.
+fn external_cells(study: &mut Study, id: &str, split: &Split) -> Cells {
+    let Some(ext) = study.profile.externals.iter().find(|e| e.id == id).cloned() else {
+        anyhow::bail!("no outside method {id} in the profile");
+    };
+    let model = study.external_model(&ext, split.train);
+    Ok(split
+        .test
+        .iter()
+        .map(|rec| {
             let r = match &model {
                 Ok(dir) => study
                     .external_work(&format!("{}-{}", ext.id, rec.name))
@@ -186,11 +159,9 @@ fn evaluate_methods(
                     .and_then(|est| super::methods::score(&ext.name, rec, &est)),
                 Err(e) => Err(anyhow::anyhow!("{e:#}")),
             };
-            let r = r.with_context(|| format!("external method {}", ext.id));
-            push(&mut g, &mut part.notes, &ext.name, &rec.name, r);
-        }
-    }
-    Ok(g)
+            r.with_context(|| format!("external method {}", ext.id))
+        })
+        .collect())
 }
 
 /// The name of the ablation's group of floors.
@@ -231,23 +202,17 @@ fn main_part(
     part_name: &str,
     dataset: &str,
     title: &str,
-    ins: (Method, &str),
-    with_ekf_nhc: bool,
 ) -> Result<PartResults> {
     let start = Instant::now();
     let mut part = new_part(part_name, title, dataset);
     let (name, train, test) = split_records(study, dataset, 0)?;
     add_tracks(&mut part, &test);
+    let methods = study
+        .profile
+        .methods(sim::datasets::dataset(dataset)?.platform)
+        .to_vec();
     let g = evaluate_methods(
-        study,
-        &mut part,
-        dataset,
-        &name,
-        &train,
-        &test,
-        ins,
-        with_ekf_nhc,
-        &all_methods,
+        study, &mut part, dataset, &name, &train, &test, &methods,
     )?;
     part.groups.push(g);
     part.wall_s = start.elapsed().as_secs_f64();
@@ -265,8 +230,7 @@ pub fn rosbot(study: &mut Study) -> Result<PartResults> {
         &ds,
         "rosbot",
     );
-    let ins = (Method::Ins2d, names::INS_2D);
-    main_part(study, "rosbot", &ds, &title, ins, true)
+    main_part(study, "rosbot", &ds, &title)
 }
 
 /// The AUV Set-1 table: train T1-T3, T5-T8; test T10, T11, T13.
@@ -276,8 +240,7 @@ pub fn rosbot(study: &mut Study) -> Result<PartResults> {
 pub fn auv(study: &mut Study) -> Result<PartResults> {
     let ds = study.profile.datasets.auv.clone();
     let title = titled("AUV (Snapir stand-in), Set-1", &ds, "auv");
-    let ins = (Method::Ins3d, names::INS_3D);
-    main_part(study, "auv", &ds, &title, ins, false)
+    main_part(study, "auv", &ds, &title)
 }
 
 /// Cross-validation Sets 1-3 on the AUV: PiDR and PiDR-EKF.
@@ -496,71 +459,51 @@ pub fn protocols(study: &mut Study) -> Result<PartResults> {
     let rr_test = tagged(rr_test, "re-run");
     let (_, tp_train, tp_test) = split_records(study, "auv-template", 0)?;
     let tp_test = tagged(tp_test, "template");
-    let ins_2d = (Method::Ins2d, names::INS_2D);
-    let ins_3d = (Method::Ins3d, names::INS_3D);
     let groups = [
         (
             "rosbot",
             "robot: paper protocol (same motion, other IMU)",
             &rtrain,
             &rtest,
-            ins_2d,
-            true,
         ),
         (
             "rosbot-reruns",
             RERUNS_GROUP,
             &rr_train,
             &rr_test,
-            ins_2d,
-            true,
         ),
         (
             "rosbot",
             "robot: unseen path",
             &rtrain,
             &unseen,
-            ins_2d,
-            true,
         ),
         (
             "auv",
             "AUV: same missions re-recorded",
             &atrain,
             &same,
-            ins_3d,
-            false,
         ),
         (
             "auv",
             "AUV: paper split (unseen missions)",
             &atrain,
             &atest,
-            ins_3d,
-            false,
         ),
         (
             "auv-template",
             TEMPLATE_GROUP,
             &tp_train,
             &tp_test,
-            ins_3d,
-            false,
         ),
     ];
-    for (dataset, name, train, test, ins, ekf_nhc) in groups {
+    for (dataset, name, train, test) in groups {
         add_tracks(&mut part, test);
-        let g = evaluate_methods(
-            study,
-            &mut part,
-            dataset,
-            name,
-            train,
-            test,
-            ins,
-            ekf_nhc,
-            &all_methods,
-        )?;
+        let methods = study
+            .profile
+            .methods(sim::datasets::dataset(dataset)?.platform)
+            .to_vec();
+        let g = evaluate_methods(study, &mut part, dataset, name, train, test, &methods)?;
         part.groups.push(g);
     }
     // what the paper's numbers would need: the test IMU as collocation points (transductive),
@@ -647,24 +590,9 @@ fn exposed_split(
     Ok(g)
 }
 
-/// The methods `benchmark` can run, by command-line id, with their display names; the floors
-/// always run beside them.
-pub const BENCHMARK_METHODS: [(&str, &str); 7] = [
-    (
-        "ins",
-        "the platform's INS (2D INS on a robot, 3D INS on an AUV)",
-    ),
-    ("morpi-a", names::MORPI_A),
-    ("morpi-g", names::MORPI_G),
-    ("ekf-nhc", names::EKF_NHC),
-    ("morpi-pinn", names::MORPI_PINN),
-    ("pidr", names::PIDR),
-    ("pidr-ekf", names::PIDR_EKF),
-];
-
 /// A dataset folder benchmarked: the chosen methods trained or fitted on `train`, scored on
-/// `test` beside the floors (part `benchmark`). EKF-NHC runs on robot data only, as in the
-/// study.
+/// `test` beside the floors (part `benchmark`). Without `methods`, those of the profile's
+/// tables for the platform (by default EKF-NHC on robot data only, as in the study).
 ///
 /// # Errors
 /// An unknown method id (the message lists them), training failures.
@@ -678,42 +606,13 @@ pub fn benchmark(
     methods: &[String],
 ) -> Result<PartResults> {
     let start = Instant::now();
-    let mut known: Vec<(String, String)> = BENCHMARK_METHODS
-        .iter()
-        .map(|(id, d)| (id.to_string(), d.to_string()))
-        .collect();
-    known.extend(
-        study
-            .profile
-            .externals
-            .iter()
-            .map(|e| (e.id.clone(), e.name.clone())),
-    );
-    for m in methods {
-        if !known.iter().any(|(id, _)| id == m) {
-            anyhow::bail!(
-                "unknown method '{m}'; methods: {}",
-                known
-                    .iter()
-                    .map(|(id, _)| id.as_str())
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            );
-        }
-    }
-    let robot = platform == sim::datasets::Platform::Robot;
-    let ins = if robot {
-        (Method::Ins2d, names::INS_2D)
+    let methods = if methods.is_empty() {
+        study.profile.methods(platform).to_vec()
     } else {
-        (Method::Ins3d, names::INS_3D)
+        study.profile.registry.check_ids(methods, "--methods")?;
+        study.profile.registry.with_floors(methods)
     };
-    let all = methods.is_empty();
-    let ids: Vec<String> = methods.to_vec();
-    let wanted = move |display: &str| -> bool {
-        all || known.iter().any(|(id, d)| {
-            ids.iter().any(|m| m == id) && (d == display || (id == "ins" && display == ins.1))
-        })
-    };
+    let robot = platform == sim::datasets::Platform::Robot;
     let mut part = new_part("benchmark", &format!("Benchmark of {label}"), label);
     part.platform = Some(if robot { "robot" } else { "auv" }.to_string());
     for r in test {
@@ -726,9 +625,7 @@ pub fn benchmark(
             }
         }
     }
-    let g = evaluate_methods(
-        study, &mut part, label, split, train, test, ins, robot, &wanted,
-    )?;
+    let g = evaluate_methods(study, &mut part, label, split, train, test, &methods)?;
     part.groups.push(g);
     part.wall_s = start.elapsed().as_secs_f64();
     Ok(part)

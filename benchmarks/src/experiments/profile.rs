@@ -34,6 +34,22 @@ pub struct ProfileSpec {
     /// Outside methods run as commands (see [`crate::external`]).
     #[serde(default)]
     pub external: Vec<crate::external::ExternalSpec>,
+    /// The methods of the study's tables, per platform (registry ids).
+    #[serde(default)]
+    pub methods: MethodsSpec,
+}
+
+/// The `[methods]` section: the registry ids the study's method tables (main tables and the
+/// protocols' groups) run on each platform. Default: the built-in methods made for the
+/// platform (`crate::registry::MethodInfo::platforms`) and every outside method. The floors
+/// run in every table whether listed or not.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MethodsSpec {
+    /// Robot tables.
+    pub robot: Option<Vec<String>>,
+    /// AUV tables.
+    pub auv: Option<Vec<String>>,
 }
 
 /// The `[datasets]` section: the built-in dataset behind the robot parts and the AUV parts
@@ -107,6 +123,12 @@ pub struct Profile {
     pub datasets: Datasets,
     /// Outside methods, scored beside the built-in ones in every group.
     pub externals: Vec<crate::external::External>,
+    /// The built-in and outside methods.
+    pub registry: crate::registry::Registry,
+    /// The ids of the robot tables' methods, floors first, in registry order.
+    pub robot_methods: Vec<String>,
+    /// The ids of the AUV tables' methods.
+    pub auv_methods: Vec<String>,
     /// The profile file's text (hashed into the manifest).
     pub text: String,
 }
@@ -152,6 +174,37 @@ impl Profile {
         let baselines = baselines::BaselinesSpec::from_toml(&toml::to_string(&spec.baselines)?)
             .and_then(|s| s.validate())
             .with_context(|| format!("{origin}: section [baselines]"))?;
+        let externals = {
+            let mut v: Vec<crate::external::External> = Vec::new();
+            for e in &spec.external {
+                let x = e
+                    .check()
+                    .with_context(|| format!("{origin}: [[external]]"))?;
+                if v.iter().any(|o| o.id == x.id || o.name == x.name) {
+                    anyhow::bail!("{origin}: [[external]] id '{}' is used twice", x.id);
+                }
+                v.push(x);
+            }
+            v
+        };
+        let registry = crate::registry::Registry::new(&externals)
+            .with_context(|| format!("{origin}: [[external]]"))?;
+        let methods_of = |field: &str, list: &Option<Vec<String>>, platform| -> Result<Vec<String>> {
+            match list {
+                Some(ids) => {
+                    registry
+                        .check_ids(ids, &format!("{origin}: methods.{field}"))?;
+                    Ok(registry.with_floors(ids))
+                }
+                None => Ok(registry.defaults(platform)),
+            }
+        };
+        let robot_methods = methods_of(
+            "robot",
+            &spec.methods.robot,
+            sim::datasets::Platform::Robot,
+        )?;
+        let auv_methods = methods_of("auv", &spec.methods.auv, sim::datasets::Platform::Auv)?;
         Ok(Self {
             name: spec.name,
             description: spec.description,
@@ -163,21 +216,20 @@ impl Profile {
                 .datasets
                 .check()
                 .with_context(|| format!("{origin}: section [datasets]"))?,
-            externals: {
-                let mut v: Vec<crate::external::External> = Vec::new();
-                for e in &spec.external {
-                    let x = e
-                        .check()
-                        .with_context(|| format!("{origin}: [[external]]"))?;
-                    if v.iter().any(|o| o.id == x.id || o.name == x.name) {
-                        anyhow::bail!("{origin}: [[external]] id '{}' is used twice", x.id);
-                    }
-                    v.push(x);
-                }
-                v
-            },
+            externals,
+            registry,
+            robot_methods,
+            auv_methods,
             text: text.to_string(),
         })
+    }
+
+    /// The ids of the methods of `platform`'s tables (floors first, in registry order).
+    pub fn methods(&self, platform: sim::datasets::Platform) -> &[String] {
+        match platform {
+            sim::datasets::Platform::Robot => &self.robot_methods,
+            sim::datasets::Platform::Auv => &self.auv_methods,
+        }
     }
 
     /// The PiDR configuration of an ablation variant: the profile's PiDR settings with the
@@ -230,6 +282,32 @@ mod tests {
             let msg = format!("{e:#}");
             assert!(msg.contains("[datasets]") && msg.contains(allowed), "{msg}");
         }
+    }
+
+    #[test]
+    fn every_registry_id_is_accepted_in_a_profile_and_floors_are_always_run() {
+        let ids = crate::registry::builtin_ids()
+            .iter()
+            .map(|i| format!("'{i}'"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let p = Profile::parse(
+            &format!("name='x'\ndescription='y'\n[methods]\nrobot = [{ids}]\nauv = ['pidr']\n"),
+            "t.toml",
+        )
+        .unwrap();
+        assert_eq!(p.robot_methods, crate::registry::builtin_ids());
+        assert_eq!(
+            p.auv_methods,
+            ["stay-at-start", "train-mean", "motion-prior", "pidr"]
+        );
+        let e = Profile::parse(
+            "name='x'\ndescription='y'\n[methods]\nauv = ['ins']\n",
+            "t.toml",
+        )
+        .unwrap_err();
+        let msg = format!("{e:#}");
+        assert!(msg.contains("methods.auv") && msg.contains("ins-3d"), "{msg}");
     }
 
     #[test]

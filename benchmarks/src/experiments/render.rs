@@ -11,34 +11,16 @@ use reports::{
 };
 use std::path::Path;
 
-/// Metric keys, display names and decimals of the main tables.
-const METRICS: [(&str, &str, usize); 4] = [
-    ("prmse_m", "PRMSE [m]", 2),
-    ("mate_m", "MATE [m]", 2),
-    ("fde_m", "FDE [m]", 2),
-    ("tde_pct", "TDE [%]", 1),
-];
+use crate::registry::{paper_row, Metric, METRICS};
 
-fn metric_of(e: &Evaluation, key: &str) -> f64 {
-    match key {
-        "prmse_m" => e.prmse_m,
-        "mate_m" => e.mate_m,
-        "fde_m" => e.fde_m,
-        _ => e.tde_pct,
+/// A series named for a method, in the method's registry colour (other names keep the
+/// figure's default colour).
+fn series(name: &str, x: Vec<f64>, y: Vec<f64>) -> Series {
+    let s = Series::new(name, x, y);
+    match crate::registry::colour_of(name) {
+        Some(c) => s.with_color(c),
+        None => s,
     }
-}
-
-/// Our method name -> the paper's row name.
-fn paper_row(method: &str) -> Option<&'static str> {
-    Some(match method {
-        names::INS_2D => "2D INS",
-        names::INS_3D => "3D INS",
-        names::MORPI_A => "MoRPI",
-        names::MORPI_PINN => "MoRPI-PINN",
-        names::PIDR => "PiDR",
-        names::PIDR_EKF => "PiDR-EKF",
-        _ => return None,
-    })
 }
 
 fn mean(v: &[f64]) -> Option<f64> {
@@ -63,7 +45,7 @@ fn mean_prmse(group: &Group, method: &str) -> Option<f64> {
 
 /// The floor with the lowest mean PRMSE in `group`, with that PRMSE.
 fn best_floor(group: &Group) -> Option<(&'static str, f64)> {
-    names::FLOORS
+    crate::registry::floor_names()
         .iter()
         .filter_map(|f| mean_prmse(group, f).map(|v| (*f, v)))
         .min_by(|a, b| a.1.total_cmp(&b.1))
@@ -71,7 +53,7 @@ fn best_floor(group: &Group) -> Option<(&'static str, f64)> {
 
 /// Whether a (non-floor) method fails to beat the best floor of `group` in mean PRMSE.
 fn below_floor(group: &Group, method: &str) -> bool {
-    if names::is_floor(method) {
+    if crate::registry::is_floor(method) {
         return false;
     }
     match (mean_prmse(group, method), best_floor(group)) {
@@ -103,7 +85,7 @@ fn failed_cell(group: &Group, method: &str, trajectory: &str) -> Option<Cell> {
 
 /// The row label of a method: floors say so, rows that do not beat the best floor are marked.
 fn method_label(group: &Group, method: &str) -> String {
-    if names::is_floor(method) {
+    if crate::registry::is_floor(method) {
         format!("{method} (floor)")
     } else if below_floor(group, method) {
         format!("{method}{BELOW_FLOOR}")
@@ -126,7 +108,13 @@ pub fn main_tables(title: &str, group: &Group, paper: &MainTable) -> Vec<Table> 
         .iter()
         .enumerate()
         .map(|(i, m)| {
-            let mut t = metric_table(&format!("{title}: {}", m.1), group, paper, &[*m], false);
+            let mut t = metric_table(
+                &format!("{title}: {}", m.label()),
+                group,
+                paper,
+                std::slice::from_ref(m),
+                false,
+            );
             if i > 0 {
                 t.notes.clear();
             }
@@ -139,7 +127,7 @@ fn metric_table(
     title: &str,
     group: &Group,
     paper: &MainTable,
-    metrics: &[(&str, &str, usize)],
+    metrics: &[Metric],
     metric_column: bool,
 ) -> Table {
     let improvement_col = paper.columns.last().cloned().unwrap_or_default();
@@ -156,24 +144,25 @@ fn metric_table(
         columns.push(improvement_col.clone());
     }
     let mut t = Table::new(title, columns);
-    for &(key, label, dec) in metrics {
+    for metric in metrics {
+        let (key, label, dec) = (metric.id, metric.label(), metric.decimals);
         let ekf_avg = mean(
             &group
                 .test
                 .iter()
-                .filter_map(|tr| group.get(names::PIDR_EKF, tr).map(|e| metric_of(e, key)))
+                .filter_map(|tr| group.get(names::PIDR_EKF, tr).map(metric.of))
                 .collect::<Vec<_>>(),
         );
         for m in group.methods() {
             let prow = paper_row(&m);
             let mut row = Vec::new();
             if metric_column {
-                row.push(Cell::text(label));
+                row.push(Cell::text(&label));
             }
             row.push(Cell::text(method_label(group, &m)));
             let mut ours_vals = Vec::new();
             for tr in &group.test {
-                let ours = group.get(&m, tr).map(|e| metric_of(e, key));
+                let ours = group.get(&m, tr).map(metric.of);
                 if let Some(v) = ours {
                     ours_vals.push(v);
                 }
@@ -282,13 +271,13 @@ fn part_figures(mut s: Section, part: &PartResults, group: &Group, dir_prefix: &
         );
         for m in group.methods() {
             if let Some(e) = group.get(&m, tr) {
-                let track = Series::new(
+                let track = series(
                     &m,
                     e.track.iter().map(|p| p[2]).collect(),
                     e.track.iter().map(|p| p[1]).collect(),
                 );
                 // the networks output one independent position per epoch: points, not a line
-                plot = plot.with_series(if names::is_pointwise(&m) {
+                plot = plot.with_series(if crate::registry::is_pointwise(&m) {
                     track.pointwise()
                 } else {
                     track
@@ -297,14 +286,14 @@ fn part_figures(mut s: Section, part: &PartResults, group: &Group, dir_prefix: &
                 // an ATE of zero everywhere (a floor fitted on the test trajectory itself)
                 // has nothing to show on a log axis
                 if !x.is_empty() {
-                    ate = ate.with_series(Series::new(&m, x, y));
+                    ate = ate.with_series(series(&m, x, y));
                 }
             }
         }
         if let Some(r) = part.reference_curves.get(tr) {
             let (x, y) = positive(r);
             ate = ate.with_series(
-                Series::new(names::INS_REFERENCE, x, y).with_style(SeriesStyle::Dashed),
+                series(names::INS_REFERENCE, x, y).with_style(SeriesStyle::Dashed),
             );
         }
         let slug = slug(tr);
@@ -325,7 +314,7 @@ fn part_figures(mut s: Section, part: &PartResults, group: &Group, dir_prefix: &
                 ));
                 for m in [names::PIDR, names::PIDR_EKF] {
                     if let Some(e) = group.get(m, tr) {
-                        depth = depth.with_series(Series::new(
+                        depth = depth.with_series(series(
                             m,
                             e.track.iter().map(|p| p[0]).collect(),
                             e.track.iter().map(|p| p[3]).collect(),
@@ -378,6 +367,9 @@ fn bars(
                 .map(|tr| group.get(&m, tr).map(|e| e.prmse_m))
                 .collect(),
         );
+        if let Some(c) = crate::registry::colour_of(&m) {
+            bars = bars.with_color(c);
+        }
         if let Some(r) = paper_row(&m) {
             bars = bars.with_paper(
                 group
@@ -420,7 +412,7 @@ fn losses(part: &PartResults, s: Section) -> Section {
         if pts.is_empty() {
             continue;
         }
-        chart = chart.with_series(Series::new(
+        chart = chart.with_series(series(
             &t.label,
             pts.iter().map(|p| p[0]).collect(),
             pts.iter().map(|p| p[1]).collect(),
@@ -488,7 +480,7 @@ fn crossval_table(part: &PartResults, paper: &PaperTables) -> Table {
                 (Some(a), Some(b)) if a > 0.0 => Some((a - b) / a * 100.0),
                 _ => None,
             };
-            let floor = names::FLOORS
+            let floor = crate::registry::floor_names()
                 .iter()
                 .filter_map(|f| g.get(f, tr).map(|e| (*f, e.prmse_m)))
                 .min_by(|x, y| x.1.total_cmp(&y.1));
@@ -545,7 +537,7 @@ fn ablation_table(part: &PartResults, paper: &PaperTables) -> Table {
         .iter()
         .find(|g| g.name == super::parts::FLOORS_GROUP);
     let best = floors.and_then(|g| {
-        names::FLOORS
+        crate::registry::floor_names()
             .iter()
             .filter_map(|f| mean_mate(g, f))
             .min_by(f64::total_cmp)
@@ -567,7 +559,7 @@ fn ablation_table(part: &PartResults, paper: &PaperTables) -> Table {
         ]);
     }
     if let Some(g) = floors {
-        for f in names::FLOORS {
+        for f in crate::registry::floor_names() {
             t.push_row(vec![
                 Cell::text(format!("{f} (floor)")),
                 Cell::maybe_number(mean_mate(g, f), 1),
@@ -655,7 +647,7 @@ fn protocols_of(part: &PartResults, title: &str, groups: &[&Group], columns: Vec
     header.extend(columns);
     let mut t = Table::new(title, header);
     for m in &methods {
-        let label = if names::is_floor(m) {
+        let label = if crate::registry::is_floor(m) {
             format!("{m} (floor)")
         } else {
             m.clone()
@@ -793,7 +785,7 @@ fn verdict_cells(g: &Group) -> Option<Vec<Cell>> {
     let mut scored: Vec<(String, f64)> = g
         .methods()
         .into_iter()
-        .filter(|m| !names::is_floor(m))
+        .filter(|m| !crate::registry::is_floor(m))
         .filter_map(|m| mean_prmse(g, &m).map(|v| (m, v)))
         .collect();
     scored.sort_by(|a, b| a.1.total_cmp(&b.1));

@@ -1,0 +1,109 @@
+//! The method registry is the one list every command reads: every built-in id is accepted by
+//! `navigate` (trained first by `train` where the method needs a model) and gives a scored
+//! solution, is listed in `navigate --help` with its kind, is a valid sweep method, and is
+//! accepted in a profile's `[methods]` (the study's run of every id is in
+//! `external_methods.rs`, which lists them all).
+
+use benchmarks::registry::{Fit, BUILTIN};
+
+mod common;
+use common::run;
+
+const TINY: &str = "[training]\nmax_epochs = 2\n[network]\nhidden_width = 16\n";
+
+#[test]
+fn every_registry_id_navigates_from_the_command_line() {
+    let root = tempfile::tempdir().unwrap();
+    let p = |n: &str| root.path().join(n).display().to_string();
+    for (seed, dir) in [("2", "fit"), ("3", "test")] {
+        let (ok, err) = run(&[
+            "simulate",
+            "--scenario",
+            "snake",
+            "--seed",
+            seed,
+            "--out",
+            &p(dir),
+        ]);
+        assert!(ok, "{err}");
+    }
+    std::fs::write(root.path().join("tiny.toml"), TINY).unwrap();
+    let imu = format!("{}/imu-dot.csv", p("test"));
+    let gt = format!("{}/gt.csv", p("test"));
+    let truth = format!("{}/truth.csv", p("test"));
+    for m in &BUILTIN {
+        let model = p(&format!("model-{}", m.id));
+        let mut args = vec![
+            "navigate".to_string(),
+            "--method".into(),
+            m.id.into(),
+            "--imu".into(),
+            imu.clone(),
+            "--gt".into(),
+            gt.clone(),
+            "--out".into(),
+            p(&format!("{}.csv", m.id)),
+        ];
+        if m.fit != Fit::Nothing {
+            let (fit, tiny) = (p("fit"), p("tiny.toml"));
+            let mut train = vec![
+                "train", "--method", m.id, "--dataset", &fit, "--out", &model,
+            ];
+            if matches!(m.fit, Fit::Network(_)) {
+                train.extend(["--config", &tiny]);
+            }
+            let (ok, err) = run(&train);
+            assert!(ok, "train {}: {err}", m.id);
+            args.extend(["--model".into(), model.clone()]);
+        }
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let (ok, err) = run(&args);
+        assert!(ok, "navigate {}: {err}", m.id);
+        let e = common::evaluate(&[
+            "--planar",
+            "--estimate",
+            &p(&format!("{}.csv", m.id)),
+            "--truth",
+            &truth,
+        ]);
+        let prmse = e["prmse_m"].as_f64().unwrap();
+        assert!(prmse.is_finite() && prmse >= 0.0, "{}: {prmse}", m.id);
+        let (ok, err) = run(&["navigate", "--method", m.id, "--show-config"]);
+        assert!(ok, "--show-config {}: {err}", m.id);
+    }
+    // what a method without a model says, and a method of another command's old name
+    let (ok, err) = run(&[
+        "navigate", "--method", "train-mean", "--imu", &imu, "--gt", &gt, "--out", &p("x.csv"),
+    ]);
+    assert!(!ok && err.contains("train --method train-mean"), "{err}");
+    let (ok, err) = run(&[
+        "navigate", "--method", "ins", "--imu", &imu, "--gt", &gt, "--out", &p("y.csv"),
+    ]);
+    assert!(!ok && err.contains("ins-2d") && err.contains("ins-3d"), "{err}");
+}
+
+#[test]
+fn help_lists_every_id_with_its_kind_and_sweeps_accept_every_id() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_pidr-bench"))
+        .args(["navigate", "--help"])
+        .output()
+        .unwrap();
+    let help = String::from_utf8(out.stdout).unwrap();
+    for m in &BUILTIN {
+        assert!(
+            help.contains(&format!("{}: {}", m.kind.label(), m.summary)),
+            "navigate --help lacks {}:\n{help}",
+            m.id
+        );
+    }
+    let ids: Vec<String> = BUILTIN.iter().map(|m| format!("\"{}\"", m.id)).collect();
+    for base in ["rosbot", "auv"] {
+        let spec = format!(
+            "name = \"all\"\nbase = \"{base}\"\nmethods = [{}]\nseeds = 1\nmaster_seed = 1\n[grid]\nerror_scale = [1.0]\n",
+            ids.join(", ")
+        );
+        let file: benchmarks::sweep::SweepSpecFile = toml::from_str(&spec).unwrap();
+        file.validate(&benchmarks::commands::sweep_cmd::schema(), "all.toml")
+            .unwrap_or_else(|e| panic!("{base}: {e:#}"));
+    }
+}
