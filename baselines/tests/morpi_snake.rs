@@ -8,13 +8,13 @@
 //! amplitude A), so the family keeps v T^(5/4) / A^(1/4) fixed; for MoRPI-A the range of
 //! f_y = v psi' is 2 v A (2 pi / T), so it keeps v^(3/4) T^(5/4) / A^(1/4) fixed. Each
 //! variant's held-out runs move period and amplitude and set the speed from its relation
-//! (REFERENCE.md section 4: one gain is right only while speed, period and amplitude keep the
+//! (docs/physics.md section 4: one gain is right only while speed, period and amplitude keep the
 //! training relation).
 //!
 //! The IMU is the Xsens DOT preset (white noise and in-run bias drawn per seed) plus one fixed
 //! residual turn-on bias, the same unit in every run: accelerometer (1, -1, 0.5) mg, gyro
 //! 0.1 deg/s per axis. That is an uncalibrated consumer IMU, as MoRPI targets, and still 10x
-//! below the raw DOT gyro bias of about 1 deg/s seen on real data (REFERENCE.md section 2).
+//! below the raw DOT gyro bias of about 1 deg/s seen on real data (docs/physics.md section 2).
 //! A fixed unit makes the INS comparison deterministic; a per-run draw would let a lucky small
 //! bias decide it.
 

@@ -187,3 +187,27 @@ impl PlanarState {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn earth_cache_evaluates_afresh_after_max_age_cached_steps() {
+        // the docs of `EarthCache::MAX_AGE` and of `strapdown::full` say 64
+        assert_eq!(EarthCache::MAX_AGE, 64);
+        let pos = Geodetic::new(0.5725, 0.6109, 10.0);
+        let mut cache = EarthCache::default();
+        let mut fresh_steps = Vec::new();
+        for step in 0..3 * (EarthCache::MAX_AGE + 1) {
+            let point = cache.take(&pos);
+            if cache.age == 0 {
+                fresh_steps.push(step);
+            }
+            cache.keep(point);
+        }
+        // the first step (an empty cache), then one after every MAX_AGE cached steps
+        let period = EarthCache::MAX_AGE + 1;
+        assert_eq!(fresh_steps, vec![0, period, 2 * period]);
+    }
+}

@@ -30,7 +30,7 @@ mod tests {
 
     #[test]
     fn xsens_dot_noise_densities_convert_to_reference_values() {
-        // REFERENCE.md section 2: 120 micro-g/sqrt(Hz) = 1.18e-3 m/s^2/sqrt(Hz), VRW about
+        // docs/physics.md section 2: 120 micro-g/sqrt(Hz) = 1.18e-3 m/s^2/sqrt(Hz), VRW about
         // 0.071 m/s/sqrt(h); 0.007 deg/s/sqrt(Hz) = 1.22e-4 rad/s/sqrt(Hz), ARW about 0.42 deg/sqrt(h).
         let accel = 120.0 * MICRO_G_PER_SQRT_HZ;
         assert!((accel - 1.1768e-3).abs() < 1e-6);

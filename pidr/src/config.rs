@@ -659,6 +659,14 @@ mod tests {
     }
 
     #[test]
+    fn module_doc_gravity_is_the_default() {
+        // the module doc's TOML block prints the default (WGS-84 at Haifa) as 9.7955
+        let g = default_gravity();
+        assert!((g - 9.7955).abs() < 5e-5, "{g}");
+        assert_eq!(PidrConfig::paper().loss.gravity, g);
+    }
+
+    #[test]
     fn variants_set_their_loss_rows() {
         let get = |v: Variant| {
             PidrSpec {

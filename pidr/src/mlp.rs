@@ -8,7 +8,7 @@
 //! layer multiply by the ReLU mask (pre-activation > 0) and by the same dropout mask as the
 //! primal; next layer tangent = tangent * W (no bias). The masks are constants for autograd, so
 //! one ordinary backward pass of a loss that uses dy/dt gives exact weight gradients (no
-//! reverse-over-reverse; see REFERENCE.md section 7).
+//! reverse-over-reverse; see docs/physics.md section 7).
 //!
 //! # Parameter layout
 //!

@@ -11,7 +11,7 @@
 //!
 //! For a rotation C, C^T dC/dt is skew ([w_eta x]), so |r_C|_F^2 = 2 |w_eta - w|^2: the sqrt(2)
 //! makes the attitude term the squared body-rate error, like the other two terms a squared
-//! vector norm. The DCM form has no 1/cos(pitch) singularity (REFERENCE.md section 7).
+//! vector norm. The DCM form has no 1/cos(pitch) singularity (docs/physics.md section 7).
 //! Given Euler angles, dC/dt is computed exactly as C [w_eta x] with the ZYX body rate
 //! w_eta = (phi' - sin(theta) psi', cos(phi) theta' + sin(phi) cos(theta) psi',
 //! -sin(phi) theta' + cos(phi) cos(theta) psi').

@@ -8,7 +8,7 @@
 //! | [`Protocol::UnseenPath`] | trajectories with GT | motions (path or timing) not in the training set | dead reckoning on new motion |
 //! | [`Protocol::Aided`] | training trajectories plus sparse GT of the test trajectories themselves | the test IMU streams | aided navigation with sparse fixes, NOT dead reckoning |
 //!
-//! REFERENCE.md section 6: repeating training paths in the test set inflates accuracy about 3x,
+//! docs/physics.md section 6: repeating training paths in the test set inflates accuracy about 3x,
 //! and a map from (t, f, w) to position carries position only through t.
 
 use crate::config::PidrConfig;

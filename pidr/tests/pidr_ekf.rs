@@ -222,7 +222,7 @@ fn nis_is_chi_square_consistent_and_position_beats_the_fake_network_under_white_
 
 #[test]
 fn time_correlated_errors_make_the_filter_over_confident_which_only_nees_reveals() {
-    // the REFERENCE.md section 6 failure mode: errors that are not white (as a network's)
+    // the docs/physics.md section 5 failure mode: errors that are not white (as a network's)
     let run = snake(0);
     let fake = correlated_fake(&run.truth, 20.0, FAKE_SEED);
     let mut nav = fake_navigator(fake, exact_r_config());

@@ -6,7 +6,7 @@
 
 use std::time::Instant;
 
-// the allocator of the benchmark binary (REFERENCE.md section 7: about 20 % faster than glibc
+// the allocator of the benchmark binary (docs/physics.md section 7: about 20 % faster than glibc
 // malloc on large buffers, which glibc maps and clears on every run)
 #[global_allocator]
 static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;

@@ -23,6 +23,9 @@ pub mod trajectory;
 pub mod truth;
 mod validate;
 
+#[cfg(test)]
+mod doc_check;
+
 pub use error::{Error, Result};
 pub use scenario::{Scenario, ScenarioSpec};
 pub use simulate::{

@@ -3,7 +3,7 @@
 //! A static, level IMU (body axes = NED, f = (0, 0, -g), w = 0) is corrupted by the error model
 //! and integrated by nav's flat-Earth mechanization from the exact initial state, so the whole
 //! position error comes from the sensor errors. Over t the short-term closed forms
-//! (REFERENCE.md section 3; Woodman 2007, Groves 2013) are, per horizontal axis:
+//! (docs/physics.md section 3; Woodman 2007, Groves 2013) are, per horizontal axis:
 //!
 //! | source | position error std |
 //! |---|---|

@@ -1,5 +1,5 @@
 //! Closed-form position-error growth of an unaided INS, the physical reference line of the
-//! reports (REFERENCE.md section 3; Woodman 2007, UCAM-CL-TR-696; Groves 2013, ch. 14.2;
+//! reports (docs/physics.md section 3; Woodman 2007, UCAM-CL-TR-696; Groves 2013, ch. 14.2;
 //! Titterton and Weston 2004).
 //!
 //! Each error source gives a 1-sigma (or, for a deterministic bias, exact) position error along
@@ -22,7 +22,7 @@
 //! The per-axis total is the root-sum-square of the terms; the radial total weights each term by
 //! the number of axes it acts on, sqrt(sum axes_i sigma_i^2), to compare with a horizontal (2D
 //! model) or spatial (3D model) ATE. On rotation-rich paths a body-fixed accelerometer bias is
-//! modulated by the heading and grows far slower than b_a t^2 / 2 (REFERENCE.md section 3: about
+//! modulated by the heading and grows far slower than b_a t^2 / 2 (docs/physics.md section 3: about
 //! 7 m PRMSE on a 5-minute circle against 200 m on a straight line); the curves assume a straight
 //! path. On a real path, [`planar_path_reference`] (level planar INS) and
 //! [`spatial_path_reference`] (3D INS, the EKF's 15-state error model) propagate the same error
@@ -281,7 +281,7 @@ mod tests {
 
     #[test]
     fn dot_grade_300_s_matches_the_reference_worked_numbers() {
-        // REFERENCE.md section 3: accel noise 3.5 m, gyro noise via tilt about 420 m, 10 deg/h
+        // docs/physics.md section 3: accel noise 3.5 m, gyro noise via tilt about 420 m, 10 deg/h
         // gyro bias via tilt about 2.1 km (final, 1 sigma, 300 s, full 3D)
         let r = DriftReference::new(&dot(), DriftModel::Spatial, 300.0, 31).unwrap();
         let at = |name: &str| r.term(name).unwrap().sigma(300.0);

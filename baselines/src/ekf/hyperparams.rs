@@ -9,7 +9,7 @@
 //! origin_lon_deg = 35.0
 //! origin_height_m = 0.0
 //!
-//! [ekf-nhc.filter.noise]             # Xsens DOT datasheet values (REFERENCE.md section 2)
+//! [ekf-nhc.filter.noise]             # Xsens DOT datasheet values (docs/physics.md section 2)
 //! accel_noise_density_ug_per_sqrt_hz = 120.0
 //! gyro_noise_density_deg_per_s_per_sqrt_hz = 0.007
 //! accel_bias_instability_mg = 0.03
@@ -503,6 +503,27 @@ impl EkfNhcSpec {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Relative tolerance of a documented default against the code's: round-off only (a
+    /// latitude stored as radians and shown in degrees).
+    const DOC_TOL: f64 = 1e-12;
+
+    #[test]
+    fn module_doc_shows_the_defaults() {
+        let doc = crate::check::module_doc_toml(include_str!("hyperparams.rs"));
+        let code = toml::Value::try_from(EkfNhcSpec::default()).unwrap();
+        crate::check::assert_doc_matches("ekf-nhc", &doc["ekf-nhc"], &code, DOC_TOL);
+    }
+
+    #[test]
+    fn gauss_markov_ratio_is_the_simulators() {
+        // the doc of GM_ALLAN_PEAK: "the simulator uses the same mapping"
+        let sim = sim::errors::process::GM_ALLAN_PEAK_RATIO;
+        assert!(
+            (GM_ALLAN_PEAK - sim).abs() < 1e-6,
+            "{GM_ALLAN_PEAK} vs {sim}"
+        );
+    }
 
     #[test]
     fn defaults_validate_to_dot_values() {

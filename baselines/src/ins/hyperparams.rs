@@ -56,7 +56,7 @@ impl Default for CalibrationSpec {
         Self {
             window_s: 0.0,
             stationarity: StationarityMode::Require,
-            // about 5x the per-sample noise of an Xsens DOT at 120 Hz (REFERENCE.md section 2:
+            // about 5x the per-sample noise of an Xsens DOT at 120 Hz (docs/physics.md section 2:
             // 0.010-0.017 m/s^2 and 1e-3 rad/s at rest)
             max_accel_std_mps2: 0.05,
             max_gyro_std_rad_per_s: 0.01,
@@ -242,6 +242,27 @@ impl Ins3dSpec {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Relative tolerance of a documented default against the code's: round-off only (a
+    /// latitude stored as radians and shown in degrees).
+    const DOC_TOL: f64 = 1e-12;
+
+    #[test]
+    fn module_doc_shows_the_defaults() {
+        let doc = crate::check::module_doc_toml(include_str!("hyperparams.rs"));
+        for (section, code) in [
+            (
+                "ins-2d",
+                toml::Value::try_from(Ins2dSpec::default()).unwrap(),
+            ),
+            (
+                "ins-3d",
+                toml::Value::try_from(Ins3dSpec::default()).unwrap(),
+            ),
+        ] {
+            crate::check::assert_doc_matches(section, &doc[section], &code, DOC_TOL);
+        }
+    }
 
     #[test]
     fn defaults_validate_with_calibration_off() {

@@ -1,6 +1,6 @@
 //! MoRPI gain calibration on training trajectories only: per trajectory
 //! k_i = D_i / sum_j (max s - min s)_j^(1/4), with D_i the horizontal ground-truth path length;
-//! the gain is the plain mean k = mean_i k_i (the reference code's rule; REFERENCE.md section 4).
+//! the gain is the plain mean k = mean_i k_i (the reference code's rule; docs/physics.md section 4).
 //!
 //! One gain is right only while speed, period and amplitude of the motion keep the relation of
 //! the training data: the quarter-root law maps a signal range to a stride length, and a run

@@ -2,7 +2,7 @@
 //!
 //! Peak thresholds are in seconds and physical units; they are converted to samples with the
 //! run's sample rate (median IMU interval), rounded to the nearest sample, which reproduces the
-//! reference code's counts at 120 Hz (REFERENCE.md section 4): 0.83 s -> 100 samples,
+//! reference code's counts at 120 Hz (docs/physics.md section 4): 0.83 s -> 100 samples,
 //! 0.54 s -> 65, 0.92 s -> 110.
 //!
 //! ```toml
@@ -180,7 +180,7 @@ pub struct MorpiParams {
 pub const WIDTH_REL_HEIGHT: f64 = 1.0;
 
 impl MorpiParams {
-    /// The defaults of a variant (REFERENCE.md section 4), without a gain.
+    /// The defaults of a variant (docs/physics.md section 4), without a gain.
     pub fn defaults(variant: MorpiVariant) -> Self {
         let r = match variant {
             MorpiVariant::Accel => MorpiASpec::default().validate(),
@@ -319,6 +319,27 @@ impl MorpiGSpec {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Relative tolerance of a documented default against the code's: round-off only (a
+    /// latitude stored as radians and shown in degrees).
+    const DOC_TOL: f64 = 1e-12;
+
+    #[test]
+    fn module_doc_shows_the_defaults() {
+        let doc = crate::check::module_doc_toml(include_str!("hyperparams.rs"));
+        for (section, code) in [
+            (
+                "morpi-a",
+                toml::Value::try_from(MorpiASpec::default()).unwrap(),
+            ),
+            (
+                "morpi-g",
+                toml::Value::try_from(MorpiGSpec::default()).unwrap(),
+            ),
+        ] {
+            crate::check::assert_doc_matches(section, &doc[section], &code, DOC_TOL);
+        }
+    }
 
     #[test]
     fn reference_thresholds_give_the_reference_sample_counts_at_120_hz() {

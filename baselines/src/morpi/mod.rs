@@ -1,6 +1,6 @@
 //! MoRPI: mobile-robot pure inertial navigation for periodic (snake) motion (Etzion and Klein
 //! 2022), variants A (lateral specific force f_y) and G (yaw rate w_z), as the public reference
-//! code does it (REFERENCE.md section 4).
+//! code does it (docs/physics.md section 4).
 //!
 //! 1. Peaks of the signal, scipy-style ([`peaks`]), with thresholds in seconds converted at the
 //!    run's sample rate ([`hyperparams`]); the first and last samples close the outer segments.

@@ -2,7 +2,7 @@
 //! recording IMU's error magnitudes), as a curve: a linear covariance analysis along the true
 //! path, of the planar INS for the level robot ([`baselines::drift::planar_path_reference`])
 //! and of the 3D INS for the AUV ([`baselines::drift::spatial_path_reference`]). Unlike the
-//! straight-path closed forms of REFERENCE.md section 3 they see the heading modulate the
+//! straight-path closed forms of docs/physics.md section 3 they see the heading modulate the
 //! body-fixed biases.
 
 use super::data::TrajectoryRecord;

@@ -13,7 +13,8 @@
 //! middle and end of the step come from the start's by first-order updates that are exact to
 //! round-off ([`crate::earth::EarthPoint::moved`]), and the start's is the previous step's end
 //! ([`crate::state::EarthCache`]), so a step evaluates no trigonometric function, division or
-//! square root for the Earth model (but one step in 1024, which evaluates afresh).
+//! square root for the Earth model, except the step after every
+//! [`crate::state::EarthCache::MAX_AGE`] (64) cached steps in a row, which evaluates afresh.
 
 use super::Mechanization;
 use crate::earth::Geodetic;

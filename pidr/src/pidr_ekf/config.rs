@@ -27,7 +27,7 @@ use serde::{Deserialize, Serialize};
 pub const SECTION: &str = "pidr-ekf";
 /// Default inflation of the training-derived measurement variances. A network's error on its
 /// own training data underestimates its error on unseen data, and its outputs share the IMU
-/// data with the filter's process (REFERENCE.md section 6); the paper inflates R
+/// data with the filter's process (docs/physics.md section 5); the paper inflates R
 /// "conservatively" without a number, so 4 (twice the standard deviation) is this crate's
 /// choice.
 pub const DEFAULT_R_INFLATION: f64 = 4.0;
@@ -252,5 +252,21 @@ impl PidrEkfSpec {
                 attitude: sigmas("attitude_sigma_deg", o.attitude_sigma_deg, DEG)?,
             },
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn documented_defaults_are_the_codes() {
+        // the R row of the table in `pidr_ekf`'s module doc says "= 4 in variance"; this
+        // module's TOML block shows r_inflation = 4.0 and all three measurement blocks on
+        assert_eq!(DEFAULT_R_INFLATION, 4.0);
+        let d = PidrEkfSpec::default();
+        assert_eq!(d.r_inflation, DEFAULT_R_INFLATION);
+        assert!(d.use_position && d.use_velocity && d.use_attitude);
+        assert_eq!(d.update_rate_hz, None);
     }
 }

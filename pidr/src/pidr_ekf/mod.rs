@@ -20,8 +20,8 @@
 //! The network computes its outputs from the same IMU samples the filter integrates, so its
 //! measurement errors are correlated with the filter's process noise and with each other over
 //! time (a smooth network's error changes slowly). The Kalman update assumes white measurement
-//! noise independent of the process noise; violating that makes P too small (REFERENCE.md
-//! section 6). The paper neglects the correlation and compensates by a conservative inflation
+//! noise independent of the process noise; violating that makes P too small (docs/physics.md
+//! section 5). The paper neglects the correlation and compensates by a conservative inflation
 //! of R; this module does the same and reports the normalised innovation squared of every update
 //! ([`PidrEkfRun`], [`NisSummary`]) so users can see the filter's consistency. Note that NIS
 //! alone cannot reveal time-correlated measurement errors (the estimate follows them, so the

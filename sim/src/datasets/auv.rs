@@ -19,7 +19,7 @@
 //! sample): the paper's 3D INS reaches about 530 m PRMSE and 1200 m final error over 396 s, far
 //! beyond what a PHINS-class sensor would do, so the IMU is MEMS tactical grade. A horizontal
 //! gyro bias b tilts the platform and gives a position error g b t^3 / 6 (PRMSE = final /
-//! sqrt 7, REFERENCE.md section 3): 1200 m final needs about 2.5 deg/h, inside the tactical
+//! sqrt 7, docs/physics.md section 3): 1200 m final needs about 2.5 deg/h, inside the tactical
 //! 1-10 deg/h band; a horizontal accelerometer bias b_a adds b_a t^2 / 2 (0.4 mg: 300 m final).
 //! Measured, 5 runs per mission (`examples/ins_calibration.rs`): the white noise and the GT
 //! initialisation error (0.01 deg tilt) alone give about 110 m; the preset's own in-run floors
@@ -34,7 +34,9 @@
 //! (paper: 528 m); in still water at the old one-speed-per-split layout the same runs gave 568 m
 //! and 508 m. The INS error is set by the turn-on biases and the GT initialisation, not by the
 //! motion, so the biases did not move (0 %). Single runs spread widely (T10: 332-600 m), from
-//! the GT initialisation error.
+//! the GT initialisation error. `reproduce` simulates a single run per mission, the one its
+//! seed names (default seed 1: run 1), so its 3D INS row on the Set-1 test missions is one draw
+//! from that spread, not this three-run mean; the example's run-1 rows show that draw.
 //!
 //! Speeds through the water and leg layout: the legs were laid out for 0.72 m/s (training),
 //! 0.83 m/s (test) and 0.78 m/s (others); each mission's leg lengths and leg speeds are scaled

@@ -9,7 +9,7 @@
 //! | start, end | 2 s at rest, 3 s acceleration and deceleration | recordings start and end at rest |
 //! | IMU rate, GT rate | 120 Hz, 5 Hz | paper Table dataset_summary |
 //! | Earth model | flat | the robot moves 38 m at walking pace; the plain 2D INS ignores Earth rate and curvature, so the full model would add nothing the baseline can use. The vertical Earth rate (8 deg/h at 32.8 N) a real DOT senses is part of its residual gyro z bias below |
-//! | IMUs | `dot-a` front centre, `dot-b` rear left, `dot-c` rear right, 10 cm above the reference point, axes along the body | distinct mounting points as in the paper's Fig. ROSbot; level mounting so gravity does not leak into the planar axes |
+//! | IMUs | `dot-a` front centre (0.12 m ahead), `dot-b` rear right, `dot-c` rear left (0.10 m behind, 0.12 m to the side), 10 cm above the reference point, axes along the body | distinct mounting points as in the paper's Fig. ROSbot; level mounting so gravity does not leak into the planar axes |
 //! | GT noise | position 0.02 / 0.02 / 0.03 m, velocity 0.005 m/s, roll/pitch 0.05 deg, yaw 0.2 deg | RTK-grade reference (assumed; the paper gives no reference accuracy) |
 //! | IMU errors | `xsens-dot` preset plus a fixed residual turn-on bias per IMU (table below) | see calibration |
 //!
@@ -17,7 +17,7 @@
 //! GT sample): the DOT datasheet terms alone (white noise, in-run bias stability) and the GT
 //! initialisation give about 3.9 m PRMSE over 300 s. A residual turn-on accelerometer bias b on
 //! a circle of turn rate w makes the position error grow about linearly, |dp| ~ b t / w
-//! (REFERENCE.md section 3), so PRMSE ~ b T / (w sqrt 3): 0.3 mg at w = 0.087 rad/s gives
+//! (docs/physics.md section 3), so PRMSE ~ b T / (w sqrt 3): 0.3 mg at w = 0.087 rad/s gives
 //! 6 m. The rectangle, with its straight sides, is more sensitive (about 1.5 x), so the chosen
 //! horizontal magnitudes are 0.23-0.28 mg. A residual gyro z bias of some tens of deg/h (DOT
 //! raw biases are about 1 deg/s before calibration) adds a heading drift. The values are fixed
@@ -275,4 +275,21 @@ pub(super) fn reruns_dataset() -> super::Dataset {
         t.scenario = scenario.into();
     }
     ds
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn imus_sit_where_the_module_doc_says() {
+        // lever arms are forward, right, down: dot-a front centre, dot-b rear right, dot-c
+        // rear left, all 10 cm above the reference point
+        let arm = |name: &str| BIASES.iter().find(|b| b.0 == name).unwrap().1;
+        let [a, b, c] = [arm("dot-a"), arm("dot-b"), arm("dot-c")];
+        assert!(a[0] > 0.0 && a[1] == 0.0, "{a:?}");
+        assert!(b[0] < 0.0 && b[1] > 0.0, "{b:?}");
+        assert!(c[0] < 0.0 && c[1] < 0.0, "{c:?}");
+        assert!([a, b, c].iter().all(|p| p[2] == -0.10));
+    }
 }

@@ -3,7 +3,7 @@
 //! - `static`: 60 s at rest, level, heading north, full Earth model, one ideal IMU at the
 //!   reference point at 100 Hz (senses -g along z and the Earth rate).
 //! - `snake`: 60 s of MoRPI-like snake motion on a flat model: rest 2 s, accelerate to 0.8 m/s,
-//!   weave with period 3.5 s and heading amplitude 35 deg (REFERENCE.md section 4: speed
+//!   weave with period 3.5 s and heading amplitude 35 deg (docs/physics.md section 4: speed
 //!   0.6-1.1 m/s, period 2.5-5 s, amplitude 30-40 deg; yaw-rate peaks 1.1 rad/s, lateral
 //!   amplitude about 0.27 m), one Xsens DOT at the reference point at 120 Hz, GT at 5 Hz.
 

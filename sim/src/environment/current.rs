@@ -193,3 +193,16 @@ impl WaterCurrent {
         ]
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn module_doc_shows_the_defaults() {
+        let doc = crate::doc_check::module_doc_toml(include_str!("current.rs"));
+        let code = toml::Value::try_from(CurrentSpec::default()).unwrap();
+        // the doc's numbers are the defaults' literals: equal to the last bit
+        crate::doc_check::assert_doc_matches("current", &doc["current"], &code, 0.0);
+    }
+}

@@ -149,3 +149,21 @@ impl SpeedVariation {
         [self.factor * (1.0 + e), self.factor * e1, self.factor * e2]
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn module_doc_shows_the_defaults() {
+        let doc = crate::doc_check::module_doc_toml(include_str!("speed.rs"));
+        let code = toml::Value::try_from(SpeedVariationSpec::default()).unwrap();
+        // the doc's numbers are the defaults' literals: equal to the last bit
+        crate::doc_check::assert_doc_matches(
+            "speed_variation",
+            &doc["speed_variation"],
+            &code,
+            0.0,
+        );
+    }
+}

@@ -4,7 +4,7 @@
 //! | kind | what | module |
 //! |---|---|---|
 //! | `static` | at rest, optionally tilted | [`shapes`] |
-//! | `circle` | constant-radius circle (cw or cw) at constant speed | [`shapes`] |
+//! | `circle` | constant-radius circle (`cw` or `ccw`) at constant speed | [`shapes`] |
 //! | `rectangle` | rectangle with smooth corner turns | [`shapes`] |
 //! | `snake` | a heading weave (period, amplitude) over any base kind | [`shapes`] |
 //! | `mission` | 3D AUV mission: legs with turns, depth changes at a pitch, speed changes | [`mission`] |
