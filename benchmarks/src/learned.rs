@@ -66,8 +66,8 @@ pub fn navigate_pidr_ekf(input: &NavigateInput) -> Result<Trajectory> {
             .with_context(|| format!("config {}", path.display()))?,
         None => pidr::PidrEkfConfig::from_toml_str("")?,
     };
-    let mut f = pidr::PidrEkf::load(model, cfg)
-        .with_context(|| format!("loading {}", model.display()))?;
+    let mut f =
+        pidr::PidrEkf::load(model, cfg).with_context(|| format!("loading {}", model.display()))?;
     let est = f.navigate_checked(input.imu, input.initial)?;
     if let Some(Ok(Some(nis))) = f.last_run().map(|r| r.nis_summary()) {
         let s = baselines::ekf::ConsistencySummary {

@@ -253,7 +253,7 @@ fn a_foreign_non_empty_directory_survives_every_command_byte_for_byte() {
     let spec = write(
         root.path(),
         "s.toml",
-        "name = \"t\"\nbase = \"rosbot\"\nmethods = [\"ins\"]\nseeds = 1\nmaster_seed = 1\n[grid]\nerror_scale = [1.0]\n",
+        "name = \"t\"\nbase = \"rosbot\"\nmethods = [\"ins-2d\"]\nseeds = 1\nmaster_seed = 1\n[grid]\nerror_scale = [1.0]\n",
     );
     let thesis = root.path().join("thesis");
     fs::create_dir_all(thesis.join("chapters")).unwrap();

@@ -273,7 +273,7 @@ fn benchmark_scores_a_dataset_folder_beside_the_floors() {
         "--dataset",
         &p("ds"),
         "--methods",
-        "ins,ekf-nhc",
+        "ins-2d,ekf-nhc",
         "--out",
         &p("bench"),
     ]);
@@ -319,7 +319,7 @@ fn benchmark_scores_a_dataset_folder_beside_the_floors() {
         "--dataset",
         &p("ds"),
         "--methods",
-        "ins,pdir",
+        "ins-2d,pdir",
         "--out",
         &p("bad"),
     ]);

@@ -85,7 +85,8 @@ fn outside_methods_run_in_the_study_and_failures_become_failed_cells() {
     // every registry method has its row (the robot table runs all of them, ins-3d included)
     for m in &benchmarks::registry::BUILTIN {
         assert!(
-            md.lines().any(|l| l.starts_with(&format!("| {}", m.display))),
+            md.lines()
+                .any(|l| l.starts_with(&format!("| {}", m.display))),
             "no row of {} in:\n{md}",
             m.display
         );

@@ -47,7 +47,13 @@ fn every_registry_id_navigates_from_the_command_line() {
         if m.fit != Fit::Nothing {
             let (fit, tiny) = (p("fit"), p("tiny.toml"));
             let mut train = vec![
-                "train", "--method", m.id, "--dataset", &fit, "--out", &model,
+                "train",
+                "--method",
+                m.id,
+                "--dataset",
+                &fit,
+                "--out",
+                &model,
             ];
             if matches!(m.fit, Fit::Network(_)) {
                 train.extend(["--config", &tiny]);
@@ -73,13 +79,32 @@ fn every_registry_id_navigates_from_the_command_line() {
     }
     // what a method without a model says, and a method of another command's old name
     let (ok, err) = run(&[
-        "navigate", "--method", "train-mean", "--imu", &imu, "--gt", &gt, "--out", &p("x.csv"),
+        "navigate",
+        "--method",
+        "train-mean",
+        "--imu",
+        &imu,
+        "--gt",
+        &gt,
+        "--out",
+        &p("x.csv"),
     ]);
     assert!(!ok && err.contains("train --method train-mean"), "{err}");
     let (ok, err) = run(&[
-        "navigate", "--method", "ins", "--imu", &imu, "--gt", &gt, "--out", &p("y.csv"),
+        "navigate",
+        "--method",
+        "ins",
+        "--imu",
+        &imu,
+        "--gt",
+        &gt,
+        "--out",
+        &p("y.csv"),
     ]);
-    assert!(!ok && err.contains("ins-2d") && err.contains("ins-3d"), "{err}");
+    assert!(
+        !ok && err.contains("ins-2d") && err.contains("ins-3d"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -105,5 +130,23 @@ fn help_lists_every_id_with_its_kind_and_sweeps_accept_every_id() {
         let file: benchmarks::sweep::SweepSpecFile = toml::from_str(&spec).unwrap();
         file.validate(&benchmarks::commands::sweep_cmd::schema(), "all.toml")
             .unwrap_or_else(|e| panic!("{base}: {e:#}"));
+    }
+}
+
+/// The README's table of methods is the registry's: one row per id with its display name and
+/// kind, so the page a newcomer reads cannot drift from the code.
+#[test]
+fn the_readme_lists_every_registry_method() {
+    let readme = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../README.md"),
+    )
+    .unwrap();
+    let rows: Vec<&str> = readme.lines().filter(|l| l.starts_with("| `")).collect();
+    for m in &BUILTIN {
+        let row = format!("| `{}` | {} | {} |", m.id, m.display, m.kind.label());
+        assert!(
+            rows.iter().any(|r| r.starts_with(&row)),
+            "README.md has no row starting {row}"
+        );
     }
 }

@@ -17,16 +17,16 @@
 use crate::cli::{MergeArgs, SweepArgs};
 use crate::experiments::data::{simulate_records, TrajectoryRecord};
 use crate::experiments::methods::Evaluation;
-use crate::registry::{MethodContext, Split};
 use crate::experiments::profile::Profile;
 use crate::experiments::study::hex;
+use crate::registry::{MethodContext, Split};
 use crate::sweep::{
     self, ParamKind, ResultRow, RunPoint, SweepOptions, SweepSchema, SweepSpecFile,
 };
 use anyhow::{bail, Context, Result};
 use pidr::ModelKind;
-use std::sync::Arc;
 use sha2::{Digest, Sha256};
+use std::sync::Arc;
 
 /// The parameter schema of study sweeps.
 pub fn schema() -> SweepSchema {
@@ -34,19 +34,19 @@ pub fn schema() -> SweepSchema {
         &sim::datasets::dataset_names(),
         &crate::registry::builtin_ids(),
     )
-        .with_param("error_scale", ParamKind::float(0.0, 100.0))
-        .with_param("current_mps", ParamKind::float(0.0, 5.0))
-        .with_param("noise_scale", ParamKind::float(0.0, 100.0))
-        .with_param("gt_rate_hz", ParamKind::float(0.01, 120.0))
-        .with_param("collocation_points", ParamKind::int(0, 100_000))
-        .with_param("lambda_data", ParamKind::float(0.0, 1000.0))
-        .with_param("lambda_phys", ParamKind::float(0.0, 1000.0))
-        .with_param("train_size", ParamKind::int(1, 7))
-        .with_param("max_epochs", ParamKind::int(1, 1_000_000))
-        .with_param(
-            "inputs",
-            ParamKind::choice(&["all", "time_only", "no_time"]),
-        )
+    .with_param("error_scale", ParamKind::float(0.0, 100.0))
+    .with_param("current_mps", ParamKind::float(0.0, 5.0))
+    .with_param("noise_scale", ParamKind::float(0.0, 100.0))
+    .with_param("gt_rate_hz", ParamKind::float(0.01, 120.0))
+    .with_param("collocation_points", ParamKind::int(0, 100_000))
+    .with_param("lambda_data", ParamKind::float(0.0, 1000.0))
+    .with_param("lambda_phys", ParamKind::float(0.0, 1000.0))
+    .with_param("train_size", ParamKind::int(1, 7))
+    .with_param("max_epochs", ParamKind::int(1, 1_000_000))
+    .with_param(
+        "inputs",
+        ParamKind::choice(&["all", "time_only", "no_time"]),
+    )
 }
 
 /// Simulates the base dataset for one run point: the primary split's training and test
@@ -357,12 +357,12 @@ pub fn sweep_charts(
             by_metric.entry(c.metric.clone()).or_default().push(c);
         }
         for (metric, cs) in by_metric {
-            let mut chart = reports::LineChart::new(
-                format!("sweep: {metric} against {p}"),
-                p.clone(),
-                metric.clone(),
-            )
-            .with_log_y(true);
+            // the axis says the metric's name and unit where the registry knows it
+            let axis = crate::registry::metric(metric.as_str())
+                .map_or_else(|_| metric.clone(), |m| m.label());
+            let mut chart =
+                reports::LineChart::new(format!("sweep: {metric} against {p}"), p.clone(), axis)
+                    .with_log_y(true);
             let mut any = false;
             for c in cs {
                 let pts: Vec<_> = c

@@ -3,9 +3,9 @@
 //! gain of MoRPI-A / MoRPI-G fitted on the dataset's training trajectories (`morpi.json`).
 
 use crate::cli::TrainArgs;
-use crate::registry::Fit;
 use crate::experiments::data::{load_dataset, TrajectoryRecord};
 use crate::output::{OutputDir, Reuse};
+use crate::registry::Fit;
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use nav::PoseSample;

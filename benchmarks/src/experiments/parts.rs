@@ -4,10 +4,10 @@
 
 use super::data::{simulate_records, TrajectoryRecord};
 use super::methods::{names, run_floors, run_model, track_of, Evaluation};
-use crate::registry::{Cells, MethodContext, Split};
 use super::reference::reference_curve;
 use super::results::{Group, PartResults};
 use super::study::Study;
+use crate::registry::{Cells, MethodContext, Split};
 use anyhow::{Context, Result};
 use pidr::{ModelKind, Variant};
 use std::collections::BTreeMap;
@@ -211,9 +211,7 @@ fn main_part(
         .profile
         .methods(sim::datasets::dataset(dataset)?.platform)
         .to_vec();
-    let g = evaluate_methods(
-        study, &mut part, dataset, &name, &train, &test, &methods,
-    )?;
+    let g = evaluate_methods(study, &mut part, dataset, &name, &train, &test, &methods)?;
     part.groups.push(g);
     part.wall_s = start.elapsed().as_secs_f64();
     Ok(part)
@@ -466,36 +464,11 @@ pub fn protocols(study: &mut Study) -> Result<PartResults> {
             &rtrain,
             &rtest,
         ),
-        (
-            "rosbot-reruns",
-            RERUNS_GROUP,
-            &rr_train,
-            &rr_test,
-        ),
-        (
-            "rosbot",
-            "robot: unseen path",
-            &rtrain,
-            &unseen,
-        ),
-        (
-            "auv",
-            "AUV: same missions re-recorded",
-            &atrain,
-            &same,
-        ),
-        (
-            "auv",
-            "AUV: paper split (unseen missions)",
-            &atrain,
-            &atest,
-        ),
-        (
-            "auv-template",
-            TEMPLATE_GROUP,
-            &tp_train,
-            &tp_test,
-        ),
+        ("rosbot-reruns", RERUNS_GROUP, &rr_train, &rr_test),
+        ("rosbot", "robot: unseen path", &rtrain, &unseen),
+        ("auv", "AUV: same missions re-recorded", &atrain, &same),
+        ("auv", "AUV: paper split (unseen missions)", &atrain, &atest),
+        ("auv-template", TEMPLATE_GROUP, &tp_train, &tp_test),
     ];
     for (dataset, name, train, test) in groups {
         add_tracks(&mut part, test);

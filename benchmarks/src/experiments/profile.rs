@@ -189,21 +189,18 @@ impl Profile {
         };
         let registry = crate::registry::Registry::new(&externals)
             .with_context(|| format!("{origin}: [[external]]"))?;
-        let methods_of = |field: &str, list: &Option<Vec<String>>, platform| -> Result<Vec<String>> {
-            match list {
-                Some(ids) => {
-                    registry
-                        .check_ids(ids, &format!("{origin}: methods.{field}"))?;
-                    Ok(registry.with_floors(ids))
+        let methods_of =
+            |field: &str, list: &Option<Vec<String>>, platform| -> Result<Vec<String>> {
+                match list {
+                    Some(ids) => {
+                        registry.check_ids(ids, &format!("{origin}: methods.{field}"))?;
+                        Ok(registry.with_floors(ids))
+                    }
+                    None => Ok(registry.defaults(platform)),
                 }
-                None => Ok(registry.defaults(platform)),
-            }
-        };
-        let robot_methods = methods_of(
-            "robot",
-            &spec.methods.robot,
-            sim::datasets::Platform::Robot,
-        )?;
+            };
+        let robot_methods =
+            methods_of("robot", &spec.methods.robot, sim::datasets::Platform::Robot)?;
         let auv_methods = methods_of("auv", &spec.methods.auv, sim::datasets::Platform::Auv)?;
         Ok(Self {
             name: spec.name,
@@ -307,7 +304,10 @@ mod tests {
         )
         .unwrap_err();
         let msg = format!("{e:#}");
-        assert!(msg.contains("methods.auv") && msg.contains("ins-3d"), "{msg}");
+        assert!(
+            msg.contains("methods.auv") && msg.contains("ins-3d"),
+            "{msg}"
+        );
     }
 
     #[test]

@@ -292,9 +292,8 @@ fn part_figures(mut s: Section, part: &PartResults, group: &Group, dir_prefix: &
         }
         if let Some(r) = part.reference_curves.get(tr) {
             let (x, y) = positive(r);
-            ate = ate.with_series(
-                series(names::INS_REFERENCE, x, y).with_style(SeriesStyle::Dashed),
-            );
+            ate =
+                ate.with_series(series(names::INS_REFERENCE, x, y).with_style(SeriesStyle::Dashed));
         }
         let slug = slug(tr);
         s = s
@@ -353,7 +352,7 @@ fn bars(
             "{}: PRMSE per trajectory, ours and the paper's",
             part.dataset
         ),
-        "PRMSE [m]",
+        METRICS[0].label(), // PRMSE
         group.test.clone(),
     )
     .with_log_y(true)

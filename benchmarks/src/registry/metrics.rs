@@ -95,7 +95,10 @@ mod tests {
     fn an_unknown_metric_is_an_error_not_tde() {
         let e = metric("rmse").unwrap_err().to_string();
         assert!(e.contains("prmse_m") && e.contains("tde_pct"), "{e}");
-        assert_eq!(metric("tde_pct").map(|m| m.label()).ok(), Some("TDE [%]".into()));
+        assert_eq!(
+            metric("tde_pct").map(|m| m.label()).ok(),
+            Some("TDE [%]".into())
+        );
     }
 
     #[test]

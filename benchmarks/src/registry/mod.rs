@@ -102,11 +102,7 @@ pub trait MethodContext {
     ///
     /// # Errors
     /// Training failures.
-    fn network(
-        &mut self,
-        kind: pidr::ModelKind,
-        split: &Split,
-    ) -> Result<Arc<pidr::TrainedModel>>;
+    fn network(&mut self, kind: pidr::ModelKind, split: &Split) -> Result<Arc<pidr::TrainedModel>>;
 }
 
 /// One result per test record (a failure is that record's failed cell); the outer error is a
