@@ -12,7 +12,6 @@ pub mod experiments;
 pub mod export;
 pub mod external;
 pub mod import;
-pub mod learned;
 pub mod output;
 pub mod registry;
 pub mod sweep;

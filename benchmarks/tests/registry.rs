@@ -128,7 +128,7 @@ fn help_lists_every_id_with_its_kind_and_sweeps_accept_every_id() {
             ids.join(", ")
         );
         let file: benchmarks::sweep::SweepSpecFile = toml::from_str(&spec).unwrap();
-        file.validate(&benchmarks::commands::sweep_cmd::schema(), "all.toml")
+        file.validate(&benchmarks::experiments::sweep::schema(), "all.toml")
             .unwrap_or_else(|e| panic!("{base}: {e:#}"));
     }
 }

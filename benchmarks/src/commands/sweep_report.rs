@@ -3,7 +3,7 @@
 //! and the sweep's own files copied under `results/`, so the report can be re-rendered.
 
 use crate::cli::ReportArgs;
-use crate::commands::sweep_cmd::sweep_charts;
+use crate::experiments::sweep_render::sweep_charts;
 use crate::output::{OutputDir, Reuse};
 use crate::sweep;
 use anyhow::{Context, Result};

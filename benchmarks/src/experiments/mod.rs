@@ -12,9 +12,13 @@
 //! | [`results`] | the stored results (`results/study.json`) |
 //! | [`paper`] | the paper's published numbers |
 //! | [`render`] | tables, figures and the report from stored results |
+//! | [`sweep`] | the study's sweeps: grid parameters applied to a dataset, every method of a run point |
+//! | [`sweep_render`] | the curves of a finished sweep |
+//! | [`learned`] | the learned methods' registry entries: running networks and PiDR-EKF |
 
 pub mod data;
 pub mod disk;
+pub mod learned;
 pub mod methods;
 pub mod paper;
 pub mod parts;
@@ -23,3 +27,5 @@ pub mod reference;
 pub mod render;
 pub mod results;
 pub mod study;
+pub mod sweep;
+pub mod sweep_render;

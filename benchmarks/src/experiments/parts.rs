@@ -267,7 +267,7 @@ pub fn crossval(study: &mut Study) -> Result<PartResults> {
         part.trainings.push(rec);
         let mut g = Group::new(name, names_of(&train), names_of(&test));
         push_floors(&mut g, &mut part.notes, &train, &test);
-        let noise = crate::learned::pidr_ekf_noise(&model, &train);
+        let noise = crate::experiments::learned::pidr_ekf_noise(&model, &train);
         for r in &test {
             push(
                 &mut g,
@@ -281,7 +281,12 @@ pub fn crossval(study: &mut Study) -> Result<PartResults> {
                 &mut part.notes,
                 names::PIDR_EKF,
                 &r.name,
-                crate::learned::run_pidr_ekf(&model, &study.profile.pidr_ekf, &noise, r),
+                crate::experiments::learned::run_pidr_ekf(
+                    &model,
+                    &study.profile.pidr_ekf,
+                    &noise,
+                    r,
+                ),
             );
         }
         part.groups.push(g);

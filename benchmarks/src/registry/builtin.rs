@@ -2,8 +2,8 @@
 //! them), then the baselines, then the learned methods.
 
 use super::{Fit, Kind, MethodInfo};
+use crate::experiments::learned as l;
 use crate::experiments::methods as m;
-use crate::learned as l;
 use reports::{Rgb, PALETTE};
 use sim::datasets::Platform;
 

@@ -10,7 +10,7 @@
 //! profile's outside methods (`[[external]]`) join them at run time in a [`Registry`].
 //!
 //! Adding a built-in method: its own module (the algorithm, in its crate, and its adapter
-//! functions beside the others in `experiments::methods` or `crate::learned`), and its entry
+//! functions beside the others in `experiments::methods` or `crate::experiments::learned`), and its entry
 //! in [`BUILTIN`]. Nothing else lists methods.
 //!
 //! The metrics are [`METRICS`] (see [`metrics`]).
