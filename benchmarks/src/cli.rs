@@ -89,7 +89,8 @@ pub struct BenchmarkArgs {
     /// Profile: `quick`, `paper`, or a path to a profile TOML (training and baselines settings).
     #[arg(long, default_value = "quick")]
     pub profile: String,
-    /// Training seed.
+    /// Master seed of the trainings (initialisation, batching, collocation draws, dropout) and
+    /// the `{seed}` of outside methods.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Output report directory: new, empty, or an earlier `benchmark` output (with --force).
@@ -107,15 +108,19 @@ pub struct SimulateArgs {
     #[arg(long, required_unless_present_any = ["list", "dataset"], conflicts_with = "dataset")]
     pub scenario: Option<String>,
     /// Built-in dataset to write whole (see --list): one folder per trajectory, named as in
-    /// the report's tables, and `dataset.toml` (splits, IMUs, rates, seed); exactly the data
-    /// `reproduce --seed N` uses.
+    /// the report's tables, and `dataset.toml` (splits, IMUs, rates, run); exactly the data
+    /// `reproduce --run N` uses.
     #[arg(long)]
     pub dataset: Option<String>,
-    /// With --scenario: override the scenario's master seed (run 0 is written). With
-    /// --dataset: the seed of `reproduce` (the Monte Carlo run index of every scenario, each
-    /// keeping its own master seed; default 1, as `reproduce`).
+    /// Master seed: replaces the master seed of the scenario (of every scenario of a
+    /// --dataset); default, each scenario's own.
     #[arg(long)]
     pub seed: Option<u64>,
+    /// Monte Carlo run index: which realisation of the scenario's random draws (environment,
+    /// IMU errors, GT noise) is written; default 0 with --scenario, 1 with --dataset (the run
+    /// `reproduce` uses by default).
+    #[arg(long)]
+    pub run: Option<u64>,
     /// Output directory: new, empty, or an earlier `simulate` output (with --force).
     #[arg(long, required_unless_present = "list")]
     pub out: Option<PathBuf>,
@@ -229,9 +234,13 @@ pub struct TrainArgs {
     /// config (its `[morpi-a]` / `[morpi-g]` tables).
     #[arg(long)]
     pub config: Option<PathBuf>,
-    /// Master seed.
+    /// Master seed of the training (initialisation, batching, collocation draws, dropout).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Monte Carlo run of a built-in dataset (as `reproduce --run`); only with a built-in
+    /// dataset name.
+    #[arg(long, default_value_t = 1)]
+    pub run: u64,
     /// Output model directory: new, empty, or an earlier `train` output (with --force).
     #[arg(long)]
     pub out: PathBuf,
@@ -264,9 +273,15 @@ pub struct ReproduceArgs {
     /// Profile: `quick`, `paper`, or a path to a profile TOML.
     #[arg(long, default_value = "quick")]
     pub profile: String,
-    /// Master seed.
+    /// Master seed of the study's trainings (initialisation, batching, collocation draws,
+    /// dropout) and the `{seed}` of outside methods.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Monte Carlo run index of every dataset: which realisation of each scenario's random
+    /// draws (environment, IMU errors, GT noise) the study uses; every scenario keeps its own
+    /// master seed.
+    #[arg(long, default_value_t = 1)]
+    pub run: u64,
     /// Output report directory: new, empty, or an earlier `reproduce` output (continued).
     #[arg(long, default_value = "pidr-report")]
     pub out: PathBuf,

@@ -1,5 +1,5 @@
 //! A dataset on disk: a folder of run folders (one per trajectory, as `simulate` writes them)
-//! described by `dataset.toml` (platform, seed, trajectories with their IMU files, mountings
+//! described by `dataset.toml` (platform, run, trajectories with their IMU files, mountings
 //! and rates, train/test splits). `simulate --dataset` writes it; `train --dataset DIR` reads
 //! it.
 //!
@@ -7,7 +7,7 @@
 //! name = "auv"
 //! platform = "auv"            # robot | auv
 //! description = "..."
-//! seed = 1                    # the Monte Carlo run index of every scenario
+//! run = 1                     # the Monte Carlo run index of every scenario
 //!
 //! [[trajectories]]
 //! name = "T10"
@@ -45,8 +45,10 @@ pub struct DatasetFile {
     pub platform: String,
     /// What it stands in for.
     pub description: String,
-    /// The `reproduce` seed: the Monte Carlo run index of every scenario.
-    pub seed: u64,
+    /// The Monte Carlo run index of every scenario (`reproduce --run`; 0 for an imported
+    /// recording). Files written before the field was renamed call it `seed`.
+    #[serde(alias = "seed")]
+    pub run: u64,
     /// One entry per trajectory.
     pub trajectories: Vec<TrajectoryEntry>,
     /// Train/test splits (trajectory names); the first is the primary split.

@@ -3,7 +3,6 @@
 //! renderer into the commands `simulate`, `navigate`, `evaluate`, `export`, `train`,
 //! `reproduce`, `sweep`, `merge` and `report`.
 
-pub mod atomic;
 pub mod cli;
 pub mod commands;
 pub mod dataset_dir;

@@ -23,9 +23,9 @@
 //! A command that writes one file uses [`check_output_file`]: an existing file is refused unless
 //! `--force`, and an output that is one of the inputs is refused even with it.
 
-use crate::atomic;
 use anyhow::{bail, Context, Result};
 use serde_json::{Map, Value};
+use sim::io::atomic;
 use std::collections::BTreeSet;
 use std::fs;
 use std::path::{Component, Path, PathBuf};
@@ -144,7 +144,7 @@ impl OutputDir {
         if self.listed.insert(rel.to_string()) {
             self.write_manifest(false, &Map::new())?;
         }
-        atomic::write_file(&target, bytes)
+        Ok(atomic::write_file(&target, bytes)?)
     }
 
     /// Moves every staged file into the directory and writes the final manifest: `details`

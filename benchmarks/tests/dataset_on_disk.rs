@@ -16,7 +16,7 @@ fn a_written_dataset_holds_the_studys_records_and_trains() {
         "simulate",
         "--dataset",
         "rosbot-reruns",
-        "--seed",
+        "--run",
         "2",
         "--out",
         &out_s,
@@ -24,7 +24,7 @@ fn a_written_dataset_holds_the_studys_records_and_trains() {
     assert!(ok, "{err}");
     let file = DatasetFile::read(&out).unwrap();
     assert_eq!(
-        (file.name.as_str(), file.platform.as_str(), file.seed),
+        (file.name.as_str(), file.platform.as_str(), file.run),
         ("rosbot-reruns", "robot", 2)
     );
     assert_eq!(file.names(), ["R1", "R2", "R3", "R4", "R5", "R6"]);
@@ -205,7 +205,7 @@ fn the_ins_on_an_exported_trajectory_reproduces_the_report_cell() {
         "simulate",
         "--dataset",
         "rosbot",
-        "--seed",
+        "--run",
         "1",
         "--out",
         &d_s,

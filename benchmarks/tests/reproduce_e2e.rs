@@ -42,6 +42,7 @@ fn reproduce_on_a_reduced_profile_writes_every_table_figure_and_the_html() {
         only: vec![],
         profile: profile.display().to_string(),
         seed: 1,
+        run: 1,
         out: out.clone(),
         threads: None,
     };
@@ -209,6 +210,7 @@ fn bad_profile_names_the_field() {
         only: vec![Part::Rosbot],
         profile: profile.display().to_string(),
         seed: 1,
+        run: 1,
         out: dir.path().join("out"),
         threads: None,
     })

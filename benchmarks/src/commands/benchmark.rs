@@ -60,7 +60,12 @@ pub fn run(args: BenchmarkArgs) -> Result<()> {
     let train = records_from_dir(&args.dataset, &file, &split.train)?;
     let test = records_from_dir(&args.dataset, &file, &split.test)?;
     let start = Instant::now();
-    let mut study = Study::new(profile.clone(), args.seed, std::io::stderr().is_terminal());
+    let mut study = Study::new(
+        profile.clone(),
+        file.run,
+        args.seed,
+        std::io::stderr().is_terminal(),
+    );
     let part = parts::benchmark(
         &mut study,
         &file.name,
@@ -77,6 +82,7 @@ pub fn run(args: BenchmarkArgs) -> Result<()> {
         profile_description: profile.description.clone(),
         profile_sha256: hex(&Sha256::digest(profile.text.as_bytes())),
         seed: args.seed,
+        run: Some(file.run),
         parts: vec![part],
         wall_s: start.elapsed().as_secs_f64(),
     };
@@ -87,7 +93,7 @@ pub fn run(args: BenchmarkArgs) -> Result<()> {
         &[&args.dataset, profile_path],
     )?;
     let staging = out.staging()?.to_path_buf();
-    crate::atomic::write_file(
+    sim::io::atomic::write_file(
         &staging.join("results").join("study.json"),
         serde_json::to_string(&results)?.as_bytes(),
     )?;

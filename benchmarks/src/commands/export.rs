@@ -15,5 +15,5 @@ pub fn run(args: ExportArgs) -> Result<()> {
     let text = match args.format {
         ExportFormat::Tum => crate::export::to_tum(&poses),
     };
-    crate::atomic::write_file(&args.out, text.as_bytes())
+    Ok(sim::io::atomic::write_file(&args.out, text.as_bytes())?)
 }

@@ -122,7 +122,7 @@ pub fn run(args: ImportArgs) -> Result<()> {
             "imported by `pidr-bench import` with the map {}",
             args.map.display()
         ),
-        seed: 0,
+        run: 0,
         trajectories: entries,
         splits: vec![SplitEntry {
             name: "imported".into(),
@@ -131,7 +131,7 @@ pub fn run(args: ImportArgs) -> Result<()> {
         }],
     };
     file.platform()?;
-    crate::atomic::write_file(
+    sim::io::atomic::write_file(
         &staging.join(DATASET_FILE),
         toml::to_string(&file)
             .context("serialising dataset.toml")?

@@ -79,7 +79,7 @@ pub fn write_poses_atomic(
     poses: &[PoseSample],
     geodetic: bool,
 ) -> Result<()> {
-    crate::atomic::write_with(path, |tmp| {
+    sim::io::atomic::write_with(path, |tmp| {
         sim::io::write_poses(tmp, poses, geodetic)
             .with_context(|| format!("writing {}", path.display()))
     })

@@ -2,8 +2,8 @@
 //! re-renders a report from stored results.
 //!
 //! Each finished part is stored atomically as `results/part-<name>.json` (with the profile hash
-//! and seed); a run interrupted part-way (even by SIGKILL) and started again with the same
-//! profile and seed reuses the stored parts and computes only the missing ones. The report is
+//! seed and run); a run interrupted part-way (even by SIGKILL) and started again with the same
+//! profile, seed and run reuses the stored parts and computes only the missing ones. The report is
 //! rendered into a staging folder and moved into place at the end behind an incomplete manifest
 //! (see [`crate::output`]), so a run killed while writing it is finished by the next run.
 
@@ -44,6 +44,9 @@ fn part_name(p: Part) -> &'static str {
 struct StoredPart {
     profile_sha256: String,
     seed: u64,
+    /// Absent in parts stored before `--run` existed (when `--seed` was both).
+    #[serde(default)]
+    run: Option<u64>,
     crate_version: String,
     part: PartResults,
 }
@@ -55,6 +58,7 @@ struct Manifest<'a> {
     profile: &'a str,
     profile_sha256: &'a str,
     seed: u64,
+    run: u64,
     parts: Vec<(&'a str, f64, bool)>,
     wall_s: f64,
     threads: usize,
@@ -86,14 +90,18 @@ pub fn run(args: ReproduceArgs) -> Result<()> {
     let results_dir = args.out.join("results");
     let start = Instant::now();
     let progress = std::io::stderr().is_terminal();
-    let mut study = Study::new(profile.clone(), args.seed, progress);
+    eprintln!(
+        "Monte Carlo run {} of every dataset (each scenario's own master seed); trainings seeded with {}",
+        args.run, args.seed
+    );
+    let mut study = Study::new(profile.clone(), args.run, args.seed, progress);
     let mut done = Vec::new();
     let mut timing = Vec::new();
     for p in wanted {
         let name = part_name(p);
         let rel = format!("results/part-{name}.json");
         let path = results_dir.join(format!("part-{name}.json"));
-        if let Some(stored) = load_stored(&path, &profile_sha, args.seed) {
+        if let Some(stored) = load_stored(&path, &profile_sha, args.seed, args.run) {
             eprintln!("reusing stored results of part {name} ({})", path.display());
             timing.push((name, stored.wall_s, true));
             done.push(stored);
@@ -111,6 +119,7 @@ pub fn run(args: ReproduceArgs) -> Result<()> {
         let stored = StoredPart {
             profile_sha256: profile_sha.clone(),
             seed: args.seed,
+            run: Some(args.run),
             crate_version: env!("CARGO_PKG_VERSION").into(),
             part,
         };
@@ -128,15 +137,16 @@ pub fn run(args: ReproduceArgs) -> Result<()> {
         profile_description: profile.description.clone(),
         profile_sha256: profile_sha.clone(),
         seed: args.seed,
+        run: Some(args.run),
         parts: done,
         wall_s: wall,
     };
     let staging = out.staging()?.to_path_buf();
-    crate::atomic::write_file(
+    sim::io::atomic::write_file(
         &staging.join("results").join("study.json"),
         serde_json::to_string(&results)?.as_bytes(),
     )?;
-    crate::atomic::write_file(
+    sim::io::atomic::write_file(
         &staging.join("results").join("profile.toml"),
         profile.text.as_bytes(),
     )?;
@@ -145,6 +155,7 @@ pub fn run(args: ReproduceArgs) -> Result<()> {
         profile: &profile.name,
         profile_sha256: &profile_sha,
         seed: args.seed,
+        run: args.run,
         parts: timing,
         wall_s: wall,
         threads: rayon::current_num_threads(),
@@ -160,11 +171,12 @@ pub fn run(args: ReproduceArgs) -> Result<()> {
     Ok(())
 }
 
-fn load_stored(path: &Path, profile_sha: &str, seed: u64) -> Option<PartResults> {
+fn load_stored(path: &Path, profile_sha: &str, seed: u64, run: u64) -> Option<PartResults> {
     let text = std::fs::read_to_string(path).ok()?;
     let s: StoredPart = serde_json::from_str(&text).ok()?;
     (s.profile_sha256 == profile_sha
         && s.seed == seed
+        && s.run.unwrap_or(s.seed) == run
         && s.crate_version == env!("CARGO_PKG_VERSION"))
     .then_some(s.part)
 }
@@ -209,7 +221,7 @@ pub fn report(args: ReportArgs) -> Result<()> {
     )?;
     let staging = out.staging()?.to_path_buf();
     // the results travel with the report, so that it can itself be re-rendered
-    crate::atomic::write_file(&staging.join("results").join("study.json"), text.as_bytes())?;
+    sim::io::atomic::write_file(&staging.join("results").join("study.json"), text.as_bytes())?;
     if results.part("benchmark").is_some() {
         render::write_benchmark_report(&results, &staging)?;
     } else {

@@ -52,7 +52,8 @@ pub fn run(args: SimulateArgs) -> Result<()> {
         return Ok(());
     }
     if let (Some(name), Some(out)) = (args.dataset.as_deref(), args.out.as_deref()) {
-        return write_dataset(name, args.seed.unwrap_or(1), out, args.force, args.ideal);
+        let run = args.run.unwrap_or(1);
+        return write_dataset(name, run, args.seed, out, args.force, args.ideal);
     }
     let (Some(name), Some(out)) = (args.scenario.as_deref(), args.out.as_deref()) else {
         anyhow::bail!("--scenario (or --dataset) and --out are required (or use --list)");
@@ -61,8 +62,9 @@ pub fn run(args: SimulateArgs) -> Result<()> {
     if let Some(seed) = args.seed {
         scenario = scenario.with_seed(seed)?;
     }
-    let output = sim::simulate(&scenario, 0)
-        .with_context(|| format!("simulating scenario {}", scenario.name()))?;
+    let run = args.run.unwrap_or(0);
+    let output = sim::simulate(&scenario, run)
+        .with_context(|| format!("simulating scenario {} (run {run})", scenario.name()))?;
     let scenario_file = Path::new(name);
     let dir = OutputDir::claim(
         out,
@@ -81,7 +83,7 @@ pub fn run(args: SimulateArgs) -> Result<()> {
     };
     dir.commit(details)?;
     eprintln!(
-        "simulated {} (seed {}, {} IMU(s), {} epochs) into {}",
+        "simulated {} (seed {}, run {run}, {} IMU(s), {} epochs) into {}",
         scenario.name(),
         scenario.seed(),
         output.imus.len(),
@@ -104,13 +106,20 @@ fn folder_of(name: &str) -> String {
         .collect()
 }
 
-/// Writes built-in dataset `name`, Monte Carlo run `seed` of every scenario (the data
-/// `reproduce --seed seed` uses), into `out`.
+/// Writes built-in dataset `name`, Monte Carlo run `run` of every scenario (the data
+/// `reproduce --run run` uses), into `out`; `seed` replaces every scenario's master seed.
 ///
 /// # Errors
 /// An unknown dataset (the message lists them), an output directory that is not ours, a
 /// simulation or I/O failure; nothing partial is left on failure.
-fn write_dataset(name: &str, seed: u64, out: &Path, force: bool, ideal: bool) -> Result<()> {
+fn write_dataset(
+    name: &str,
+    run: u64,
+    seed: Option<u64>,
+    out: &Path,
+    force: bool,
+    ideal: bool,
+) -> Result<()> {
     let ds = sim::datasets::dataset(name)?;
     let dir = OutputDir::claim(out, "simulate", Reuse::Replace { force }, &[])?;
     let staging = dir.staging()?.to_path_buf();
@@ -119,9 +128,12 @@ fn write_dataset(name: &str, seed: u64, out: &Path, force: bool, ideal: bool) ->
         Default::default();
     for t in &ds.trajectories {
         if !cache.contains_key(&t.scenario) {
-            let scenario = sim::datasets::scenario(&t.scenario)?;
-            let output = sim::simulate(&scenario, seed)
-                .with_context(|| format!("simulating scenario {} (run {seed})", t.scenario))?;
+            let mut scenario = sim::datasets::scenario(&t.scenario)?;
+            if let Some(s) = seed {
+                scenario = scenario.with_seed(s)?;
+            }
+            let output = sim::simulate(&scenario, run)
+                .with_context(|| format!("simulating scenario {} (run {run})", t.scenario))?;
             cache.insert(t.scenario.clone(), (scenario, output));
         }
         let (scenario, output) = &cache[&t.scenario];
@@ -163,7 +175,7 @@ fn write_dataset(name: &str, seed: u64, out: &Path, force: bool, ideal: bool) ->
         }
         .into(),
         description: ds.description.clone(),
-        seed,
+        run,
         trajectories: entries,
         splits: ds
             .splits
@@ -175,22 +187,26 @@ fn write_dataset(name: &str, seed: u64, out: &Path, force: bool, ideal: bool) ->
             })
             .collect(),
     };
+    let seed_arg = seed.map_or_else(String::new, |s| format!(" --seed {s}"));
     let text = format!(
-        "# Built-in dataset {} written by `pidr-bench simulate --dataset {} --seed {seed}`.\n{}",
+        "# Built-in dataset {} written by `pidr-bench simulate --dataset {} --run {run}{seed_arg}`.\n{}",
         ds.name,
         ds.name,
         toml::to_string(&file).context("serialising dataset.toml")?
     );
-    crate::atomic::write_file(
+    sim::io::atomic::write_file(
         &staging.join(crate::dataset_dir::DATASET_FILE),
         text.as_bytes(),
     )?;
     let mut details = serde_json::Map::new();
     details.insert("dataset".into(), ds.name.clone().into());
-    details.insert("seed".into(), seed.into());
+    details.insert("run".into(), run.into());
+    if let Some(s) = seed {
+        details.insert("seed".into(), s.into());
+    }
     dir.commit(details)?;
     eprintln!(
-        "wrote dataset {} (seed {seed}, {} trajectories) into {}",
+        "wrote dataset {} (run {run}{seed_arg}, {} trajectories) into {}",
         ds.name,
         ds.trajectories.len(),
         out.display()

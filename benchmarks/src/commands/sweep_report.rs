@@ -124,7 +124,7 @@ pub fn report(args: &ReportArgs, dir: &Path) -> Result<()> {
         files_of(&runs, "runs/", &mut copies)?;
     }
     for (rel, bytes) in &copies {
-        crate::atomic::write_file(&staging.join("results").join(rel), bytes)?;
+        sim::io::atomic::write_file(&staging.join("results").join(rel), bytes)?;
     }
     results.write_csvs(&staging)?;
     let spec = results.spec();

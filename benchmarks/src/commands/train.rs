@@ -14,7 +14,7 @@ use std::io::IsTerminal;
 use std::path::Path;
 
 /// Training trajectories of a built-in dataset (`--train` or the paper's split).
-fn built_in(name: &str, train: &[String], seed: u64) -> Result<Vec<TrajectoryData>> {
+fn built_in(name: &str, train: &[String], run: u64) -> Result<Vec<TrajectoryData>> {
     let ds = sim::datasets::dataset(name)?;
     let names: Vec<String> = if train.is_empty() {
         ds.splits
@@ -24,7 +24,7 @@ fn built_in(name: &str, train: &[String], seed: u64) -> Result<Vec<TrajectoryDat
     } else {
         train.to_vec()
     };
-    let records = load_dataset(name, seed)?;
+    let records = load_dataset(name, run)?;
     names
         .iter()
         .map(|n| {
@@ -142,7 +142,7 @@ pub fn run(args: TrainArgs) -> Result<()> {
     } else if path.is_dir() {
         from_dir(path, &args.train)?
     } else {
-        built_in(&args.dataset, &args.train, args.seed)?
+        built_in(&args.dataset, &args.train, args.run)?
     };
     let kind = match fit {
         Fit::Network(kind) => kind,
@@ -192,7 +192,7 @@ pub fn run(args: TrainArgs) -> Result<()> {
     model
         .save(&staging)
         .with_context(|| format!("saving the model into {}", args.out.display()))?;
-    crate::atomic::write_file(&staging.join("loss_curve.csv"), curve.as_bytes())?;
+    sim::io::atomic::write_file(&staging.join("loss_curve.csv"), curve.as_bytes())?;
     if kind == ModelKind::Pidr {
         pidr::pidr_ekf::measurement_noise_from_training(&model, &data)?.save(&staging)?;
     }
@@ -328,7 +328,7 @@ fn fit_morpi(
         inputs,
     )?;
     let staging = dir.staging()?.to_path_buf();
-    crate::atomic::write_file(
+    sim::io::atomic::write_file(
         &staging.join(MORPI_FILE),
         (serde_json::to_string_pretty(&stored)? + "\n").as_bytes(),
     )?;
@@ -433,7 +433,7 @@ fn store_floor(args: &TrainArgs, inputs: &[&Path], data: &[TrajectoryData]) -> R
         sim::io::write_poses(&p, &d.gt, d.gt.iter().all(|g| g.geodetic.is_some()))
             .with_context(|| format!("writing {}", p.display()))?;
     }
-    crate::atomic::write_file(
+    sim::io::atomic::write_file(
         &staging.join(FLOOR_FILE),
         (serde_json::to_string_pretty(&stored)? + "\n").as_bytes(),
     )?;

@@ -144,7 +144,7 @@ fn network_cells(
 pub fn run_pidr_ekf_split(ctx: &mut dyn MethodContext, split: &Split) -> Cells {
     let model = ctx.network(pidr::ModelKind::Pidr, split)?;
     let noise = pidr_ekf_noise(&model, split.train);
-    let section = ctx.pidr_ekf().to_string();
+    let section = ctx.pidr_ekf().clone();
     Ok(split
         .test
         .iter()
@@ -154,13 +154,19 @@ pub fn run_pidr_ekf_split(ctx: &mut dyn MethodContext, split: &Split) -> Cells {
 
 /// The PiDR-EKF configuration for one record: the profile's `[pidr_ekf]` section, with the
 /// filter's mechanization (flat or full) and IMU noise taken from the recording IMU (the
-/// experiment knows them; a user of `navigate` sets them in the config).
+/// experiment knows them; a user of `navigate` sets them in the config). The noise goes in
+/// the section's units (micro-g, deg/h) and the validation turns it back into SI: the filter's
+/// initial bias sigma combines it with the bias instability there, so setting the SI value
+/// directly would duplicate that rule.
 ///
 /// # Errors
-/// A section that does not parse or validate (names the field).
-pub fn pidr_ekf_config(section: &str, rec: &TrajectoryRecord) -> Result<pidr::PidrEkfConfig> {
+/// A section that does not validate with the recording's values (names the field).
+pub fn pidr_ekf_config(
+    section: &pidr::PidrEkfSpec,
+    rec: &TrajectoryRecord,
+) -> Result<pidr::PidrEkfConfig> {
     use nav::units::{DEG_PER_H, DEG_PER_S_PER_SQRT_HZ, MICRO_G_PER_SQRT_HZ, MILLI_G};
-    let mut spec = pidr::PidrEkfSpec::from_toml(section)?;
+    let mut spec = section.clone();
     spec.filter.mechanization = if rec.full_earth {
         baselines::ins::MechanizationKind::Full
     } else {
@@ -203,7 +209,7 @@ pub fn pidr_ekf_noise(
 /// The noise's error, filter or evaluation failures, naming the trajectory.
 pub fn run_pidr_ekf(
     model: &pidr::TrainedModel,
-    config: &str,
+    config: &pidr::PidrEkfSpec,
     noise: &Result<pidr::pidr_ekf::MeasurementNoise>,
     rec: &TrajectoryRecord,
 ) -> Result<Evaluation> {

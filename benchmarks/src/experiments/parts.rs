@@ -81,7 +81,7 @@ impl MethodContext for StudyContext<'_> {
         &self.study.profile.baselines
     }
 
-    fn pidr_ekf(&self) -> &str {
+    fn pidr_ekf(&self) -> &pidr::PidrEkfSpec {
         &self.study.profile.pidr_ekf
     }
 
@@ -357,7 +357,7 @@ pub fn ablation(study: &mut Study) -> Result<PartResults> {
 
 /// Unseen-path variants of the two robot sessions: other radius, speed, direction, start
 /// heading, rest time and size, recorded by the held-out IMUs.
-fn unseen_robot_records(seed: u64) -> Result<Vec<TrajectoryRecord>> {
+fn unseen_robot_records(run: u64) -> Result<Vec<TrajectoryRecord>> {
     use sim::trajectory::TrajectorySpec;
     let mut out = Vec::new();
     for (scen, traj, imu) in [
@@ -387,7 +387,7 @@ fn unseen_robot_records(seed: u64) -> Result<Vec<TrajectoryRecord>> {
         let scenario = sim::Scenario::from_spec(&spec, &format!("<unseen variant of {scen}>"))?;
         out.extend(simulate_records(
             &scenario,
-            seed,
+            run,
             baselines::metrics::ErrorPlane::Horizontal,
             &[(traj.to_string(), imu.to_string())],
         )?);
@@ -396,7 +396,7 @@ fn unseen_robot_records(seed: u64) -> Result<Vec<TrajectoryRecord>> {
 }
 
 /// AUV training missions re-recorded: the same motion (the study run's current and speed
-/// draws), a fresh error and GT-noise draw (Monte Carlo run `seed + 1000`), as the paper
+/// draws), a fresh error and GT-noise draw (Monte Carlo run `run + 1000`), as the paper
 /// protocol on the robot (same motion, other IMU).
 fn same_motion_auv_records(
     study: &mut Study,
@@ -411,8 +411,8 @@ fn same_motion_auv_records(
         let scenario = sim::datasets::scenario(&t.scenario)?;
         let recording = sim::simulate_recording(
             &scenario,
-            study.seed,
-            study.seed + 1000,
+            study.run,
+            study.run + 1000,
             sim::ImuStreams::Rates,
         )
         .with_context(|| format!("re-recording {}", scenario.name()))?;
@@ -444,7 +444,7 @@ pub fn protocols(study: &mut Study) -> Result<PartResults> {
         "rosbot, rosbot-reruns, auv, auv-template",
     );
     let (_, rtrain, rtest) = split_records(study, "rosbot", 0)?;
-    let unseen = unseen_robot_records(study.seed)?;
+    let unseen = unseen_robot_records(study.run)?;
     let (_, atrain, atest) = split_records(study, "auv", 0)?;
     let same = same_motion_auv_records(study, &atrain)?;
     // the dataset variants: trajectory names carry the variant, so tracks and figures of the

@@ -16,18 +16,18 @@ pub struct ProfileSpec {
     pub name: String,
     /// One line on what it is for.
     pub description: String,
-    /// PiDR training configuration (fields of `pidr::PidrSpec`).
+    /// PiDR training configuration.
     #[serde(default)]
-    pub pidr: toml::Table,
-    /// MoRPI-PINN training configuration (fields of `pidr::PidrSpec`).
+    pub pidr: pidr::PidrSpec,
+    /// MoRPI-PINN training configuration.
     #[serde(default)]
-    pub morpi_pinn: toml::Table,
-    /// Baselines configuration (fields of `baselines::BaselinesSpec`).
+    pub morpi_pinn: pidr::PidrSpec,
+    /// Baselines configuration.
     #[serde(default)]
-    pub baselines: toml::Table,
+    pub baselines: baselines::BaselinesSpec,
     /// PiDR-EKF configuration.
     #[serde(default)]
-    pub pidr_ekf: toml::Table,
+    pub pidr_ekf: pidr::PidrEkfSpec,
     /// Which dataset variant each platform's parts use.
     #[serde(default)]
     pub datasets: DatasetsSpec,
@@ -117,8 +117,12 @@ pub struct Profile {
     pub morpi_pinn: pidr::PidrConfig,
     /// Baselines configuration.
     pub baselines: baselines::BaselinesConfig,
-    /// PiDR-EKF configuration as TOML text (validated where it is used).
-    pub pidr_ekf: String,
+    /// PiDR-EKF configuration as written (validated when the profile is read; the filter's
+    /// mechanization and IMU noise are filled in per recording, see
+    /// `experiments::learned::pidr_ekf_config`).
+    pub pidr_ekf: pidr::PidrEkfSpec,
+    /// The PiDR section as written (the ablation variants start from it).
+    pidr_spec: pidr::PidrSpec,
     /// The dataset variant of each platform.
     pub datasets: Datasets,
     /// Outside methods, scored beside the built-in ones in every group.
@@ -167,13 +171,30 @@ impl Profile {
     pub fn parse(text: &str, origin: &str) -> Result<Self> {
         let spec: ProfileSpec =
             toml::from_str(text).with_context(|| format!("{origin}: invalid profile"))?;
-        let pidr = pidr::PidrConfig::from_toml_str(&toml::to_string(&spec.pidr)?)
+        // the study seeds every training with `--seed`: a seed here would be overridden, so
+        // it is refused rather than ignored
+        for (section, spec) in [("pidr", &spec.pidr), ("morpi_pinn", &spec.morpi_pinn)] {
+            if spec.training.seed.is_some() {
+                anyhow::bail!(
+                    "{origin}: [{section}.training] seed: the study's trainings are seeded by the command's --seed (default 1); remove it from the profile"
+                );
+            }
+        }
+        let pidr = spec
+            .pidr
+            .check()
             .with_context(|| format!("{origin}: section [pidr]"))?;
-        let morpi_pinn = pidr::PidrConfig::from_toml_str(&toml::to_string(&spec.morpi_pinn)?)
+        let morpi_pinn = spec
+            .morpi_pinn
+            .check()
             .with_context(|| format!("{origin}: section [morpi_pinn]"))?;
-        let baselines = baselines::BaselinesSpec::from_toml(&toml::to_string(&spec.baselines)?)
-            .and_then(|s| s.validate())
+        let baselines = spec
+            .baselines
+            .validate()
             .with_context(|| format!("{origin}: section [baselines]"))?;
+        spec.pidr_ekf
+            .validate()
+            .with_context(|| format!("{origin}: section [pidr_ekf]"))?;
         let externals = {
             let mut v: Vec<crate::external::External> = Vec::new();
             for e in &spec.external {
@@ -208,7 +229,8 @@ impl Profile {
             pidr,
             morpi_pinn,
             baselines,
-            pidr_ekf: toml::to_string(&spec.pidr_ekf)?,
+            pidr_ekf: spec.pidr_ekf.clone(),
+            pidr_spec: spec.pidr.clone(),
             datasets: spec
                 .datasets
                 .check()
@@ -235,10 +257,9 @@ impl Profile {
     /// # Errors
     /// A configuration that does not validate.
     pub fn pidr_variant(&self, variant: pidr::Variant) -> Result<pidr::PidrConfig> {
-        let spec: ProfileSpec = toml::from_str(&self.text)?;
-        let mut pidr_spec: pidr::PidrSpec = toml::from_str(&toml::to_string(&spec.pidr)?)?;
-        pidr_spec.variant = Some(variant);
-        Ok(pidr_spec.check()?)
+        let mut spec = self.pidr_spec.clone();
+        spec.variant = Some(variant);
+        Ok(spec.check()?)
     }
 }
 
@@ -311,19 +332,45 @@ mod tests {
     }
 
     #[test]
+    fn a_training_seed_in_a_profile_is_refused_not_overridden() {
+        let e = Profile::parse(
+            "name='x'\ndescription='y'\n[morpi_pinn.training]\nseed = 4\n",
+            "t.toml",
+        )
+        .unwrap_err();
+        let msg = format!("{e:#}");
+        assert!(
+            msg.contains("[morpi_pinn.training] seed") && msg.contains("--seed"),
+            "{msg}"
+        );
+    }
+
+    #[test]
     fn unknown_field_is_named() {
         let e = Profile::parse("name='x'\ndescription='y'\nbogus=1\n", "t.toml").unwrap_err();
         assert!(format!("{e:#}").contains("bogus"), "{e:#}");
     }
 
     #[test]
-    fn bad_pidr_field_names_the_section() {
+    fn bad_pidr_field_names_the_line_or_the_section() {
+        // a value of the wrong type: the file's line and the field
         let e = Profile::parse(
             "name='x'\ndescription='y'\n[pidr.training]\nmax_epochs = -3\n",
             "t.toml",
         )
         .unwrap_err();
         let msg = format!("{e:#}");
-        assert!(msg.contains("[pidr]"), "{msg}");
+        assert!(
+            msg.contains("t.toml") && msg.contains("line 4") && msg.contains("max_epochs"),
+            "{msg}"
+        );
+        // a value out of range: the section and the field
+        let e = Profile::parse(
+            "name='x'\ndescription='y'\n[pidr.network]\nhidden_width = 0\n",
+            "t.toml",
+        )
+        .unwrap_err();
+        let msg = format!("{e:#}");
+        assert!(msg.contains("[pidr]") && msg.contains("hidden_width"), "{msg}");
     }
 }

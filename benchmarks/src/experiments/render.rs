@@ -864,11 +864,11 @@ pub fn write_report(results: &StudyResults, out: &Path) -> Result<()> {
     let paper = PaperTables::load()?;
     let budget = training_budget(results);
     let mut report = Report::new("pidr-bench: the PiDR study re-done on simulated data").with_intro(format!(
-        "Profile `{}` ({budget}), seed {}, pidr-bench {}. Every number below was regenerated from seeds in this run \
+        "Profile `{}` ({budget}), Monte Carlo run {} of every dataset, training seed {}, pidr-bench {}. Every number below was regenerated from seeds in this run \
          (wall time {:.0} s); each table cell shows our value with the paper's printed value and the relative \
          difference beside it. The data are simulated stand-ins for the paper's recordings (see the README), so \
          agreement is not expected cell by cell: what matters is which methods work under which protocol.",
-        results.profile, results.seed, results.crate_version, results.wall_s
+        results.profile, results.run.unwrap_or(results.seed), results.seed, results.crate_version, results.wall_s
     ));
     let tables_dir = out.join("tables");
     let mut tables: Vec<(String, Table)> = Vec::new();
@@ -1000,7 +1000,7 @@ pub fn write_benchmark_report(results: &StudyResults, out: &Path) -> Result<()> 
     let paper = PaperTables::load()?;
     let budget = training_budget(results);
     let mut report = Report::new(format!("pidr-bench: {}", part.title)).with_intro(format!(
-        "Dataset `{}`, split `{}`: trained or fitted on {}, scored on {}. Profile `{}` ({budget}), seed {}, \
+        "Dataset `{}`, split `{}`: trained or fitted on {}, scored on {}. Profile `{}` ({budget}), training seed {}, \
          pidr-bench {} (wall time {:.0} s). Every table carries the floors (stay-at-start, train-mean, motion-prior): \
          a method's number means something only beside them.",
         part.dataset,

@@ -181,8 +181,12 @@ pub struct StudyResults {
     pub profile_description: String,
     /// SHA-256 of the profile text.
     pub profile_sha256: String,
-    /// Master seed.
+    /// Master seed of the trainings.
     pub seed: u64,
+    /// Monte Carlo run index of every dataset (absent in results written before `--run`
+    /// existed, when `--seed` was both: read as the seed).
+    #[serde(default)]
+    pub run: Option<u64>,
     /// The parts run.
     pub parts: Vec<PartResults>,
     /// Wall time \[s\].

@@ -16,8 +16,10 @@ use std::time::Instant;
 pub struct Study {
     /// The profile.
     pub profile: Profile,
-    /// Master seed (the Monte Carlo run index of every simulation, and the training seed).
+    /// Master seed of the trainings (and the `{seed}` of outside methods).
     pub seed: u64,
+    /// Monte Carlo run index of every simulated dataset.
+    pub run: u64,
     /// Show progress bars.
     pub progress: bool,
     datasets: BTreeMap<String, Arc<BTreeMap<String, TrajectoryRecord>>>,
@@ -38,10 +40,11 @@ impl Drop for Study {
 
 impl Study {
     /// A new study.
-    pub fn new(profile: Profile, seed: u64, progress: bool) -> Self {
+    pub fn new(profile: Profile, run: u64, seed: u64, progress: bool) -> Self {
         Self {
             profile,
             seed,
+            run,
             progress,
             datasets: BTreeMap::new(),
             models: BTreeMap::new(),
@@ -104,7 +107,7 @@ impl Study {
         if let Some(d) = self.datasets.get(name) {
             return Ok(d.clone());
         }
-        let d = Arc::new(load_dataset(name, self.seed)?);
+        let d = Arc::new(load_dataset(name, self.run)?);
         self.datasets.insert(name.to_string(), d.clone());
         Ok(d)
     }

@@ -185,7 +185,7 @@ impl MethodContext for SweepContext<'_> {
         &self.profile.baselines
     }
 
-    fn pidr_ekf(&self) -> &str {
+    fn pidr_ekf(&self) -> &pidr::PidrEkfSpec {
         &self.profile.pidr_ekf
     }
 

@@ -95,8 +95,8 @@ impl Split<'_> {
 pub trait MethodContext {
     /// The baselines configuration.
     fn baselines(&self) -> &baselines::BaselinesConfig;
-    /// The PiDR-EKF configuration (TOML body of the profile's `[pidr_ekf]`).
-    fn pidr_ekf(&self) -> &str;
+    /// The PiDR-EKF configuration (the profile's `[pidr_ekf]`).
+    fn pidr_ekf(&self) -> &pidr::PidrEkfSpec;
     /// A network of `kind` trained on `split.train` (the same one for every call with the
     /// same kind and split).
     ///

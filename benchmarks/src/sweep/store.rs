@@ -9,15 +9,14 @@
 //!   summary.csv         per grid point x method x metric stats (full sweeps only)
 //! ```
 //!
-//! Every file is written to a hidden temporary file in the same directory
-//! (`.<name>.<pid>.tmp`), flushed to disk, renamed over its final name, and the directory is
+//! Every file is written by the shared atomic writer ([`sim::io::atomic`]) to a hidden
+//! temporary file in the same directory (`.<name>.tmp-<pid>-<n>`), flushed to disk, renamed over its final name, and the directory is
 //! flushed, so a process killed at any moment leaves either the complete file or none (plus
 //! possibly a temporary file, which a resume deletes). Floats are stored as exact text
 //! ([`format_f64`]).
 
 use std::collections::{BTreeMap, HashMap};
 use std::fs;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
@@ -40,47 +39,29 @@ pub const FAILED_DIR: &str = "failed";
 pub const RESULTS_FILE: &str = "results.csv";
 /// File name of the summary statistics.
 pub const SUMMARY_FILE: &str = "summary.csv";
+/// The suffix of the temporary files of sweeps written before the shared atomic writer.
 const TEMP_SUFFIX: &str = ".tmp";
 
-/// Writes `bytes` to `path` atomically (temporary file, fsync, rename, directory fsync).
+/// Writes `bytes` to `path` atomically (temporary file, fsync, rename, directory fsync:
+/// [`sim::io::atomic::write_file`]).
 ///
 /// # Errors
 /// [`Error::Io`] naming the file that could not be written or renamed.
 pub fn atomic_write(path: &Path, bytes: &[u8]) -> Result<()> {
-    let dir = match path.parent() {
-        Some(parent) if !parent.as_os_str().is_empty() => parent,
-        _ => Path::new("."),
-    };
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let temp = dir.join(format!(".{name}.{}{TEMP_SUFFIX}", std::process::id()));
-    let written = (|| {
-        let mut file = fs::File::create(&temp)?;
-        file.write_all(bytes)?;
-        file.sync_all()
-    })();
-    if let Err(e) = written {
-        // Best effort: the temporary file is garbage either way, and a resume removes it.
-        let _ = fs::remove_file(&temp);
-        return Err(Error::io(&temp, e));
+    sim::io::atomic::write_file(path, bytes).map_err(|e| from_sim(e, path))
+}
+
+/// The sweep error of a failure of the shared writer (an I/O error naming its file).
+fn from_sim(e: sim::Error, path: &Path) -> Error {
+    match e {
+        sim::Error::Io { path, source } => Error::Io { path, source },
+        other => Error::io(path, std::io::Error::other(other.to_string())),
     }
-    fs::rename(&temp, path).map_err(|e| Error::io(path, e))?;
-    sync_dir(dir)
 }
 
-#[cfg(unix)]
+/// Flushes a directory's entries to disk ([`sim::io::atomic::sync_dir`]).
 pub(crate) fn sync_dir(dir: &Path) -> Result<()> {
-    fs::File::open(dir)
-        .and_then(|d| d.sync_all())
-        .map_err(|e| Error::io(dir, e))
-}
-
-#[cfg(not(unix))]
-pub(crate) fn sync_dir(_dir: &Path) -> Result<()> {
-    // Directories cannot be opened for syncing on this platform; rename is still atomic.
-    Ok(())
+    sim::io::atomic::sync_dir(dir).map_err(|e| from_sim(e, dir))
 }
 
 /// Whether `dir` holds no sweep data: it is missing, empty, or holds nothing but temporary
@@ -100,8 +81,10 @@ pub(crate) fn is_blank(dir: &Path) -> Result<bool> {
     Ok(true)
 }
 
+/// A temporary file of the atomic writer, or of the sweeps written before it was shared
+/// (`.<name>.<pid>.tmp`), which a resume also removes.
 fn is_temp_name(name: &str) -> bool {
-    name.starts_with('.') && name.ends_with(TEMP_SUFFIX)
+    sim::io::atomic::is_temp_name(name) || (name.starts_with('.') && name.ends_with(TEMP_SUFFIX))
 }
 
 pub(crate) fn create_dir(dir: &Path) -> Result<()> {

@@ -1,4 +1,5 @@
-//! Files: CSV writers and readers with unit-carrying headers, and the atomic run directory.
+//! Files: CSV writers and readers with unit-carrying headers, the atomic run directory, and
+//! the atomic writer every crate above `nav` uses ([`atomic`]).
 //!
 //! | file | columns |
 //! |---|---|
@@ -13,6 +14,7 @@
 //! files of this schema from any source (a real recording): columns may come in any order and
 //! extra columns are ignored; errors name the file and the line.
 
+pub mod atomic;
 mod read;
 mod run;
 mod write;

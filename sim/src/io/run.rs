@@ -37,13 +37,6 @@ fn io_err(path: &Path) -> impl Fn(std::io::Error) -> Error + '_ {
     }
 }
 
-fn unique_suffix() -> String {
-    let nanos = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map_or(0, |d| d.as_nanos());
-    format!("{}-{nanos}", std::process::id())
-}
-
 fn write_contents(
     dir: &Path,
     out: &SimulationOutput,
@@ -154,22 +147,16 @@ pub fn write_run(
             ));
         }
     }
-    let suffix = unique_suffix();
-    let tmp = parent.join(format!(".{name}.tmp-{suffix}"));
+    let tmp = super::atomic::temp_sibling(&parent.join(&name));
     std::fs::create_dir(&tmp).map_err(io_err(&tmp))?;
     if let Err(e) = write_contents(&tmp, out, scenario, ideal) {
         let _ = std::fs::remove_dir_all(&tmp);
         return Err(e);
     }
-    let outcome = if dir.exists() {
-        // an empty directory is replaced by the finished one; anything else is refused above
-        std::fs::remove_dir(dir).and_then(|()| std::fs::rename(&tmp, dir))
-    } else {
-        std::fs::rename(&tmp, dir)
-    };
-    if let Err(e) = outcome {
+    // an empty directory is replaced by the finished one; anything else is refused above
+    if let Err(e) = super::atomic::publish_dir(&tmp, dir) {
         let _ = std::fs::remove_dir_all(&tmp);
-        return Err(io_err(dir)(e));
+        return Err(e);
     }
     Ok(())
 }

@@ -1,8 +1,10 @@
-//! Atomic file output: write to a temporary sibling, flush it to disk, rename it into place,
-//! then flush the directory. A crash at any moment leaves either the old file (or none) or the
-//! complete new one, plus at most a hidden temporary file that [`is_temp_name`] recognises.
+//! Atomic output, the one writer of every crate above `nav` (the `reports` crate, which depends on
+//! none of ours, keeps its own): write to a temporary sibling, flush it to disk, rename it into
+//! place, then flush the directory. A crash at any moment leaves either the old file (or none)
+//! or the complete new one, plus at most a hidden temporary file that [`is_temp_name`]
+//! recognises. A directory is published the same way ([`publish_dir`]).
 
-use anyhow::{Context, Result};
+use crate::error::{Error, Result};
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -13,16 +15,21 @@ const TEMP_MARK: &str = ".tmp-";
 
 static COUNTER: AtomicU64 = AtomicU64::new(0);
 
+fn io(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
+    move |source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
 /// Writes `bytes` to `path` atomically (temporary sibling + fsync + rename + directory fsync).
 ///
 /// # Errors
-/// I/O failures, with the path in the message.
+/// [`Error::Io`] naming the file.
 pub fn write_file(path: &Path, bytes: &[u8]) -> Result<()> {
     write_with(path, |tmp| {
-        let mut f = fs::File::create(tmp)
-            .with_context(|| format!("creating temporary file {}", tmp.display()))?;
-        f.write_all(bytes)
-            .with_context(|| format!("writing {}", tmp.display()))
+        let mut f = fs::File::create(tmp).map_err(io(tmp))?;
+        f.write_all(bytes).map_err(io(tmp))
     })
 }
 
@@ -31,36 +38,52 @@ pub fn write_file(path: &Path, bytes: &[u8]) -> Result<()> {
 /// failure the temporary file is removed and `path` is untouched.
 ///
 /// # Errors
-/// Whatever `produce` returns; I/O failures naming the file.
-pub fn write_with(path: &Path, produce: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
+/// Whatever `produce` returns; [`Error::Io`] naming the file, converted into `E`.
+pub fn write_with<E: From<Error>>(
+    path: &Path,
+    produce: impl FnOnce(&Path) -> std::result::Result<(), E>,
+) -> std::result::Result<(), E> {
     let dir = parent_of(path);
-    fs::create_dir_all(&dir).with_context(|| format!("creating directory {}", dir.display()))?;
+    fs::create_dir_all(&dir).map_err(io(&dir))?;
     let tmp = temp_sibling(path);
-    let result = produce(&tmp)
-        .and_then(|()| {
-            fs::File::open(&tmp)
-                .and_then(|f| f.sync_all())
-                .with_context(|| format!("flushing {}", tmp.display()))
-        })
-        .and_then(|()| {
-            fs::rename(&tmp, path).with_context(|| format!("renaming into {}", path.display()))
-        });
+    let result = produce(&tmp).and_then(|()| {
+        fs::File::open(&tmp)
+            .and_then(|f| f.sync_all())
+            .map_err(io(&tmp))?;
+        fs::rename(&tmp, path).map_err(io(path))?;
+        Ok(())
+    });
     if result.is_err() {
         let _ = fs::remove_file(&tmp);
         return result;
     }
-    sync_dir(&dir)
+    Ok(sync_dir(&dir)?)
+}
+
+/// Moves a finished directory `staged` to `dir` (an absent or empty `dir` only) and flushes
+/// the parent directory, so the whole directory appears at once. On failure `staged` is left
+/// for the caller to remove.
+///
+/// # Errors
+/// [`Error::Io`] naming `dir`.
+pub fn publish_dir(staged: &Path, dir: &Path) -> Result<()> {
+    if dir.exists() {
+        // an empty directory is replaced by the finished one; the caller refused anything else
+        fs::remove_dir(dir).map_err(io(dir))?;
+    }
+    fs::rename(staged, dir).map_err(io(dir))?;
+    sync_dir(&parent_of(dir))
 }
 
 /// Flushes a directory's entries (the renames into it) to disk.
 ///
 /// # Errors
-/// I/O failures naming the directory.
+/// [`Error::Io`] naming the directory.
 #[cfg(unix)]
 pub fn sync_dir(dir: &Path) -> Result<()> {
     fs::File::open(dir)
         .and_then(|f| f.sync_all())
-        .with_context(|| format!("flushing directory {}", dir.display()))
+        .map_err(io(dir))
 }
 
 /// Flushes a directory's entries to disk (a no-op where directories cannot be opened; the
@@ -81,7 +104,8 @@ pub fn parent_of(path: &Path) -> PathBuf {
     }
 }
 
-/// A fresh temporary sibling path for writing `path` (unique within the process).
+/// A fresh temporary sibling path for writing `path` (unique within the process, and across
+/// processes by the process id).
 pub fn temp_sibling(path: &Path) -> PathBuf {
     let name = path
         .file_name()
@@ -100,6 +124,15 @@ pub fn is_temp_name(name: &str) -> bool {
 mod tests {
     use super::*;
 
+    fn names(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    }
+
     #[test]
     fn write_file_leaves_only_the_final_file() {
         let dir = tempfile::tempdir().unwrap();
@@ -107,11 +140,7 @@ mod tests {
         write_file(&p, b"hello").unwrap();
         write_file(&p, b"world").unwrap();
         assert_eq!(fs::read_to_string(&p).unwrap(), "world");
-        let names: Vec<_> = fs::read_dir(dir.path())
-            .unwrap()
-            .map(|e| e.unwrap().file_name())
-            .collect();
-        assert_eq!(names.len(), 1);
+        assert_eq!(names(dir.path()), ["a.txt"]);
     }
 
     #[test]
@@ -121,12 +150,27 @@ mod tests {
         fs::write(&p, b"old").unwrap();
         let err = write_with(&p, |tmp| {
             fs::write(tmp, b"half").unwrap();
-            anyhow::bail!("producer failed")
+            Err(Error::Io {
+                path: tmp.to_path_buf(),
+                source: std::io::Error::other("producer failed"),
+            })
         })
         .unwrap_err();
         assert!(err.to_string().contains("producer failed"));
         assert_eq!(fs::read_to_string(&p).unwrap(), "old");
-        assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 1);
+        assert_eq!(names(dir.path()), ["b.csv"]);
+    }
+
+    #[test]
+    fn a_staged_directory_replaces_an_empty_one_whole() {
+        let dir = tempfile::tempdir().unwrap();
+        let (staged, target) = (dir.path().join(".t.tmp-1"), dir.path().join("t"));
+        fs::create_dir(&staged).unwrap();
+        fs::write(staged.join("x"), b"1").unwrap();
+        fs::create_dir(&target).unwrap();
+        publish_dir(&staged, &target).unwrap();
+        assert_eq!(names(dir.path()), ["t"]);
+        assert_eq!(names(&target), ["x"]);
     }
 
     #[test]
