@@ -16,6 +16,7 @@
 //! | [`metrics`] | ATE series, PRMSE, MATE, FDE, TDE, interpolation to evaluation epochs |
 //! | [`robust`] | median and MAD-based standard deviation (noise estimates of the metrics and MoRPI) |
 //! | [`stationary`] | stationarity statistics and stop detection |
+//! | [`local_origin`] | the local NED origin a full-Earth navigator reports relative to, solved from the initial pose |
 //! | [`config`] | the method registry and the whole configuration file |
 
 pub mod config;
@@ -23,8 +24,8 @@ pub mod drift;
 pub mod ekf;
 pub mod error;
 pub mod floors;
-pub mod frame;
 pub mod ins;
+pub mod local_origin;
 pub mod metrics;
 pub mod morpi;
 pub mod robust;

@@ -1,8 +1,8 @@
 //! The 15-element error state (index blocks named once) and the nominal navigation state the
 //! filter corrects.
 
-use crate::frame::{geodetic_of, local_frame_for};
 use crate::ins::MechanizationKind;
+use crate::local_origin::{geodetic_of, local_frame_for};
 use nalgebra::{SMatrix, SVector, Vector3};
 use nav::earth::{meridian_radius, transverse_radius};
 use nav::state::{FullState, LocalState};

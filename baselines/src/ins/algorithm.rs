@@ -9,7 +9,7 @@ use super::calibration::{
 };
 use super::hyperparams::{Ins2dParams, Ins3dParams, MechanizationKind};
 use crate::error::{Error, Result};
-use crate::frame::{geodetic_of, local_frame_for};
+use crate::local_origin::{geodetic_of, local_frame_for};
 use nalgebra::Vector3;
 use nav::earth::{earth_rate_n, normal_gravity};
 use nav::state::{FullState, LocalState, PlanarState};

@@ -1,4 +1,5 @@
-//! The local NED frame a full-Earth navigator reports in.
+//! The local origin a full-Earth navigator reports relative to: the NED frame in which the
+//! initial pose's north/east/down offset and geodetic position agree.
 //!
 //! Poses carry north/east/down metres from the dataset's local origin and, optionally, their
 //! geodetic position. A navigator that integrates on the ellipsoid needs the origin to map its
