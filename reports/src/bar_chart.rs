@@ -11,6 +11,7 @@ use plotters::style::RGBColor;
 use serde::{Deserialize, Serialize};
 
 use crate::axis::{self, Margins, MeshText, Ticks};
+use crate::color::Rgb;
 use crate::error::{Error, Result};
 use crate::figure::{check, impl_render_methods, LegendPosition, Series, Size};
 use crate::frame::{Axis, Frame, PxRect};
@@ -19,7 +20,7 @@ use crate::line_chart::{linear_axis, log_axis, ticks_for};
 use crate::marks::{Group, Marks};
 use crate::paint::{bar_rect, draw_bar, looks, Coverage};
 use crate::render::{de, Draw, DrawResult};
-use crate::style::{method_color, paper_tint, Rgb};
+use crate::style::{method_color, paper_tint};
 use crate::theme::{fmt_value, Theme};
 
 /// One bar per category for a named group (e.g. a method, or "paper").

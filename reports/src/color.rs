@@ -1,5 +1,6 @@
-//! Colour science for the palette: sRGB to CIELAB (D65) and the CIEDE2000
-//! colour difference, used to keep the series of one figure apart.
+//! Colours: the opaque sRGB type [`Rgb`] and the colour science behind the
+//! palette: sRGB to CIELAB (D65) and the CIEDE2000 colour difference, used
+//! to keep the series of one figure apart.
 //!
 //! Formulas: IEC 61966-2-1 (sRGB transfer curve and primaries), CIE 15
 //! (CIELAB), and G. Sharma, W. Wu, E. N. Dalal, "The CIEDE2000
@@ -7,7 +8,36 @@
 //! and mathematical observations", Color Research & Application 30(1), 2005,
 //! whose test pairs the unit tests reproduce.
 
-use crate::style::Rgb;
+use serde::{Deserialize, Serialize};
+
+/// An opaque sRGB colour.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct Rgb {
+    /// Red, 0..=255.
+    pub r: u8,
+    /// Green, 0..=255.
+    pub g: u8,
+    /// Blue, 0..=255.
+    pub b: u8,
+}
+
+impl Rgb {
+    /// Builds a colour from its components.
+    pub const fn new(r: u8, g: u8, b: u8) -> Self {
+        Rgb { r, g, b }
+    }
+
+    /// CSS hex notation, e.g. `#d62728`.
+    pub fn hex(self) -> String {
+        format!("#{:02x}{:02x}{:02x}", self.r, self.g, self.b)
+    }
+}
+
+impl From<Rgb> for plotters::style::RGBColor {
+    fn from(c: Rgb) -> Self {
+        plotters::style::RGBColor(c.r, c.g, c.b)
+    }
+}
 
 /// A colour in CIELAB (D65 white, 2° observer).
 #[derive(Debug, Clone, Copy, PartialEq)]

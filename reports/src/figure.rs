@@ -6,10 +6,11 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::bar_chart::BarChart;
+use crate::color::Rgb;
 use crate::error::{Error, Result};
 use crate::line_chart::LineChart;
 use crate::render::{self, Draw};
-use crate::style::{method_color, Rgb};
+use crate::style::method_color;
 use crate::trajectory::TrajectoryPlot;
 
 /// Output image format.

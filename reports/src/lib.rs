@@ -83,14 +83,14 @@ mod trajectory;
 
 pub use atomic::{write_atomic, write_json};
 pub use bar_chart::{BarChart, BarGroup};
-pub use color::{ciede2000, ciede2000_lab, srgb_to_lab, tint, Lab};
+pub use color::{ciede2000, ciede2000_lab, srgb_to_lab, tint, Lab, Rgb};
 pub use error::{Error, Result};
 pub use figure::{Band, Figure, Format, LegendPosition, RenderedFiles, Series, SeriesStyle, Size};
 pub use html::escape_html;
 pub use line_chart::LineChart;
 pub use report::{Block, Report, ReportFiles, Section};
 pub use style::{
-    figure_colors, is_truth, method_color, normalize_method_name, paper_tint, Rgb, DASH_CUE_ABOVE,
+    figure_colors, is_truth, method_color, normalize_method_name, paper_tint, DASH_CUE_ABOVE,
     MIN_SERIES_DELTA_E, PALETTE, PAPER_TINT,
 };
 pub use table::{relative_diff_pct, Cell, Table, MISSING};

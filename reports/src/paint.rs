@@ -276,10 +276,10 @@ pub(crate) fn looks(series: &[&crate::figure::Series]) -> Vec<Look> {
         .filter(|&i| is_truth(&series[i].name))
         .collect();
     order.extend((0..series.len()).filter(|&i| !is_truth(&series[i].name)));
-    let preferred: Vec<crate::style::Rgb> =
+    let preferred: Vec<crate::color::Rgb> =
         order.iter().map(|&i| series[i].resolved_color()).collect();
     let assigned = figure_colors(&preferred);
-    let mut colors = vec![crate::style::Rgb::new(0, 0, 0); series.len()];
+    let mut colors = vec![crate::color::Rgb::new(0, 0, 0); series.len()];
     for (k, &i) in order.iter().enumerate() {
         colors[i] = assigned[k];
     }

@@ -1,36 +1,7 @@
 //! Consistent colours per method name, so the same method looks the same in
 //! every figure of every report.
 
-use serde::{Deserialize, Serialize};
-
-/// An opaque sRGB colour.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub struct Rgb {
-    /// Red, 0..=255.
-    pub r: u8,
-    /// Green, 0..=255.
-    pub g: u8,
-    /// Blue, 0..=255.
-    pub b: u8,
-}
-
-impl Rgb {
-    /// Builds a colour from its components.
-    pub const fn new(r: u8, g: u8, b: u8) -> Self {
-        Rgb { r, g, b }
-    }
-
-    /// CSS hex notation, e.g. `#d62728`.
-    pub fn hex(self) -> String {
-        format!("#{:02x}{:02x}{:02x}", self.r, self.g, self.b)
-    }
-}
-
-impl From<Rgb> for plotters::style::RGBColor {
-    fn from(c: Rgb) -> Self {
-        plotters::style::RGBColor(c.r, c.g, c.b)
-    }
-}
+use crate::color::{self, Rgb};
 
 /// The report palette, in assignment order: the eight colours of Okabe and
 /// Ito's "Color Universal Design" set (2008, colour-blind safe), then seven
@@ -106,7 +77,7 @@ pub fn method_color(name: &str) -> Rgb {
 
 /// The lighter tint of a method colour used for the paper's bars.
 pub fn paper_tint(c: Rgb) -> Rgb {
-    crate::color::tint(c, PAPER_TINT)
+    color::tint(c, PAPER_TINT)
 }
 
 /// Colours for the series of one figure, in order: each keeps its
@@ -122,7 +93,7 @@ pub fn figure_colors(preferred: &[Rgb]) -> Vec<Rgb> {
         let min_to_chosen = |c: Rgb| {
             chosen
                 .iter()
-                .map(|&o| crate::color::ciede2000(c, o))
+                .map(|&o| color::ciede2000(c, o))
                 .fold(f64::INFINITY, f64::min)
         };
         let pick = if min_to_chosen(want) >= MIN_SERIES_DELTA_E {
@@ -217,7 +188,7 @@ mod tests {
     fn palette_pairs_differ_by_at_least_the_okabe_ito_minimum() {
         for (i, &a) in PALETTE.iter().enumerate() {
             for &b in &PALETTE[i + 1..] {
-                let d = crate::color::ciede2000(a, b);
+                let d = color::ciede2000(a, b);
                 assert!(
                     d >= PALETTE_MIN_DELTA_E,
                     "{} vs {}: {d:.2}",
@@ -239,7 +210,7 @@ mod tests {
         assert_eq!(got[0], near[0], "the first keeps its colour");
         for (i, &a) in got.iter().enumerate() {
             for &b in &got[i + 1..] {
-                assert!(crate::color::ciede2000(a, b) >= MIN_SERIES_DELTA_E);
+                assert!(color::ciede2000(a, b) >= MIN_SERIES_DELTA_E);
             }
         }
         // far-apart preferences are kept as they are

@@ -31,8 +31,9 @@ use std::fmt;
 use plotters::style::{FontDesc, FontFamily, FontStyle};
 
 use crate::color::ciede2000;
+use crate::color::Rgb;
 use crate::font::{self, FAMILY};
-use crate::style::{Rgb, MIN_SERIES_DELTA_E};
+use crate::style::MIN_SERIES_DELTA_E;
 
 /// How far (pixels) a coordinate may lie outside the plotting rectangle
 /// before it counts: rounding to whole pixels moves points by at most 0.5.
