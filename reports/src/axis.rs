@@ -12,8 +12,8 @@ use plotters::element::PathElement;
 use plotters::prelude::{Cartesian2d, DrawingArea, DrawingBackend};
 use plotters::style::Color;
 
+use crate::error::{de, DrawResult};
 use crate::frame::{Axis, Frame, PxRect};
-use crate::render::{de, DrawResult};
 use crate::theme::{fmt_tick, Theme, INK};
 
 /// The coordinate system of every chart: linear in plotters' terms, in

@@ -12,14 +12,14 @@ use serde::{Deserialize, Serialize};
 
 use crate::axis::{self, Margins, MeshText, Ticks};
 use crate::color::Rgb;
-use crate::error::{Error, Result};
+use crate::error::{de, DrawResult, Error, Result};
 use crate::figure::{check, impl_render_methods, LegendPosition, Series, Size};
 use crate::frame::{Axis, Frame, PxRect};
 use crate::legend::{self, Entry, Glyph};
 use crate::line_chart::{linear_axis, log_axis, ticks_for};
 use crate::marks::{Group, Marks};
 use crate::paint::{bar_rect, draw_bar, looks, Coverage};
-use crate::render::{de, Draw, DrawResult};
+use crate::render::Draw;
 use crate::style::{method_color, paper_tint};
 use crate::theme::{fmt_value, Theme};
 

@@ -181,6 +181,15 @@ pub enum Error {
 /// Result alias used throughout the crate.
 pub type Result<T> = std::result::Result<T, Error>;
 
+/// Outcome of drawing: plotting-library errors are flattened to text (the
+/// renderer turns the text into [`Error::Render`] naming the file).
+pub type DrawResult = std::result::Result<(), String>;
+
+/// Turns any displayable plotting error into a [`DrawResult`] error.
+pub(crate) fn de<E: std::fmt::Display>(e: E) -> String {
+    e.to_string()
+}
+
 impl Error {
     /// Builds an [`Error::Io`].
     pub(crate) fn io(

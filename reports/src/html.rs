@@ -1,21 +1,7 @@
-//! HTML helpers: escaping, the inline style sheet, a page skeleton and a
-//! tiny Markdown subset for report paragraphs.
+//! HTML helpers for tables and reports: the inline style sheet, a page
+//! skeleton and a tiny Markdown subset for report paragraphs.
 
-/// Escapes `&`, `<`, `>`, `"` and `'` for use in HTML text and attributes.
-pub fn escape_html(s: &str) -> String {
-    let mut out = String::with_capacity(s.len() + s.len() / 8);
-    for ch in s.chars() {
-        match ch {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&#39;"),
-            c => out.push(c),
-        }
-    }
-    out
-}
+use crate::escape::escape_html;
 
 /// Inline style sheet: no external fonts or resources. Tables are set
 /// compact (smaller font, header cells that wrap, the paper's value on a
@@ -129,14 +115,6 @@ fn bold(escaped: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn escape_html_neutralises_script_tags() {
-        assert_eq!(
-            escape_html("<script>alert('x') & \"y\"</script>"),
-            "&lt;script&gt;alert(&#39;x&#39;) &amp; &quot;y&quot;&lt;/script&gt;"
-        );
-    }
 
     #[test]
     fn prose_to_html_handles_code_bold_lists_and_escapes() {

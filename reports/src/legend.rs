@@ -9,10 +9,10 @@ use plotters::prelude::{DrawingArea, DrawingBackend};
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{Color, RGBColor, BLACK, WHITE};
 
+use crate::error::{de, DrawResult};
 use crate::figure::{LegendPosition, SeriesStyle};
 use crate::frame::{dash, round, PxRect};
 use crate::paint::{Coverage, Look};
-use crate::render::{de, DrawResult};
 use crate::theme::Theme;
 
 /// What an entry's sample looks like.

@@ -65,6 +65,7 @@ mod bar_chart;
 mod base64;
 mod color;
 mod error;
+mod escape;
 mod figure;
 mod font;
 mod frame;
@@ -85,8 +86,8 @@ pub use atomic::{write_atomic, write_json};
 pub use bar_chart::{BarChart, BarGroup};
 pub use color::{ciede2000, ciede2000_lab, srgb_to_lab, tint, Lab, Rgb};
 pub use error::{Error, Result};
+pub use escape::escape_html;
 pub use figure::{Band, Figure, Format, LegendPosition, RenderedFiles, Series, SeriesStyle, Size};
-pub use html::escape_html;
 pub use line_chart::LineChart;
 pub use report::{Block, Report, ReportFiles, Section};
 pub use style::{

@@ -7,13 +7,13 @@ use plotters::style::RGBColor;
 use serde::{Deserialize, Serialize};
 
 use crate::axis::{self, linear_ticks, log_extent, log_ticks, Margins, MeshText, Ticks};
-use crate::error::{Error, Result};
+use crate::error::{DrawResult, Error, Result};
 use crate::figure::{check, impl_render_methods, Band, LegendPosition, Series, SeriesStyle, Size};
 use crate::frame::{Axis, Frame};
 use crate::legend::{self, Entry, Glyph};
 use crate::marks::{Group, Marks};
 use crate::paint::{band_polygon, draw_band, draw_shapes, looks, series_shapes, Coverage};
-use crate::render::{Draw, DrawResult};
+use crate::render::Draw;
 use crate::style::is_truth;
 use crate::theme::{checked_linear, linear_range, Theme};
 

@@ -15,9 +15,9 @@ use plotters::element::Rectangle;
 use plotters::prelude::{DrawingArea, DrawingBackend};
 use plotters::style::{Color, RGBColor};
 
+use crate::error::{de, DrawResult};
+use crate::escape::escape_html;
 use crate::frame::{round, PxRect};
-use crate::html::escape_html;
-use crate::render::{de, DrawResult};
 
 /// What a marked group holds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

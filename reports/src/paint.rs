@@ -7,11 +7,11 @@ use plotters::element::{Circle, PathElement, Polygon, Rectangle};
 use plotters::prelude::{DrawingArea, DrawingBackend};
 use plotters::style::{Color, RGBColor};
 
+use crate::error::{de, DrawResult};
 use crate::figure::SeriesStyle;
 use crate::frame::{
     clip_polygon, clip_polyline, clip_rect, clip_segment, dash, round, Frame, Px, PxRect,
 };
-use crate::render::{de, DrawResult};
 use crate::theme::Theme;
 
 /// How one series is drawn.

@@ -9,18 +9,10 @@ use plotters::prelude::{BitMapBackend, DrawingArea, DrawingBackend, IntoDrawingA
 use plotters::style::WHITE;
 
 use crate::atomic;
-use crate::error::{Error, Result};
+use crate::error::{de, DrawResult, Error, Result};
 use crate::figure::{Format, RenderedFiles, Size};
 use crate::font;
 use crate::marks::{self, Marks};
-
-/// Outcome of drawing: plotting-library errors are flattened to text.
-pub(crate) type DrawResult = std::result::Result<(), String>;
-
-/// Turns any displayable plotting error into a [`DrawResult`] error.
-pub(crate) fn de<E: std::fmt::Display>(e: E) -> String {
-    e.to_string()
-}
 
 /// What a chart kind implements to be rendered by this module.
 pub(crate) trait Draw {

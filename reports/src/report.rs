@@ -11,8 +11,9 @@ use serde::{Deserialize, Serialize};
 use crate::atomic::write_atomic;
 use crate::base64;
 use crate::error::{Error, Result};
+use crate::escape::escape_html;
 use crate::figure::{Figure, Format};
-use crate::html::{escape_html, page, prose_to_html};
+use crate::html::{page, prose_to_html};
 use crate::render::with_format_extension;
 use crate::table::{md_text, Table};
 

@@ -7,7 +7,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::atomic::write_atomic;
 use crate::error::{Error, Result};
-use crate::html::{escape_html, page};
+use crate::escape::escape_html;
+use crate::html::page;
 
 /// Text shown for a missing value in Markdown and HTML.
 pub const MISSING: &str = "\u{2014}";

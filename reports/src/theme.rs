@@ -7,8 +7,8 @@ use plotters::coord::Shift;
 use plotters::prelude::{DrawingArea, DrawingBackend};
 use plotters::style::{Color, IntoFont, RGBColor, TextStyle, BLACK};
 
+use crate::error::de;
 use crate::font::FAMILY;
-use crate::render::de;
 
 /// Scale factor and derived sizes for one image.
 #[derive(Debug, Clone, Copy)]

@@ -11,14 +11,14 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use serde::{Deserialize, Serialize};
 
 use crate::axis::{self, linear_ticks, Margins, MeshText, Ticks};
-use crate::error::{Error, Result};
+use crate::error::{de, DrawResult, Error, Result};
 use crate::figure::{check, impl_render_methods, LegendPosition, Series, Size};
 use crate::frame::{Axis, Frame};
 use crate::legend::{self, Entry, Glyph};
 use crate::line_chart::draw_order;
 use crate::marks::{Group, Marks};
 use crate::paint::{draw_shapes, looks, series_shapes, Coverage, Shapes};
-use crate::render::{de, Draw, DrawResult};
+use crate::render::Draw;
 use crate::style::is_truth;
 use crate::theme::{checked_linear, Theme};
 
