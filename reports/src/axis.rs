@@ -1,6 +1,7 @@
-//! Axes: tick positions (nice linear steps; every decade on a log axis, with
-//! minor ticks at 2..9 times each decade), the plotters chart built on
-//! them, and the [`Frame`] that maps data to the plotting rectangle.
+//! Axes: checked axis ranges, tick positions (nice linear steps; every
+//! decade on a log axis, with minor ticks at 2..9 times each decade), the
+//! plotters chart built on them, and the [`Frame`] that maps data to the
+//! plotting rectangle.
 
 use plotters::chart::{ChartBuilder, ChartContext};
 use std::ops::Range;
@@ -14,7 +15,7 @@ use plotters::style::Color;
 
 use crate::error::{de, DrawResult};
 use crate::frame::{Axis, Frame, PxRect};
-use crate::theme::{fmt_tick, Theme, INK};
+use crate::theme::{checked_linear, fmt_tick, Theme, INK};
 
 /// The coordinate system of every chart: linear in plotters' terms, in
 /// log10 of the value on a log axis, with our own tick positions.
@@ -262,6 +263,34 @@ pub(crate) fn draw_mesh<DB: DrawingBackend>(
         }
     }
     Ok(())
+}
+
+/// A checked linear axis.
+pub(crate) fn linear_axis(lo: f64, hi: f64) -> std::result::Result<Axis, String> {
+    let (lo, hi) = checked_linear(lo, hi)?;
+    Ok(Axis { lo, hi, log: false })
+}
+
+/// A checked log axis covering `min..=max` (see [`log_extent`]).
+pub(crate) fn log_axis(min: f64, max: f64, pad: f64) -> std::result::Result<Axis, String> {
+    let (lo, hi) = log_extent(min, max, pad);
+    if !(lo.is_normal() && lo > 0.0 && hi.is_finite()) {
+        return Err(format!("log axis range {min:e}..{max:e} cannot be drawn"));
+    }
+    Ok(Axis { lo, hi, log: true })
+}
+
+/// Ticks for an axis drawn over `px` pixels, one label per `per_label` px.
+pub(crate) fn ticks_for(axis: &Axis, px: u32, per_label: u32) -> Ticks {
+    if axis.log {
+        log_ticks(axis.lo, axis.hi)
+    } else {
+        linear_ticks(
+            axis.lo,
+            axis.hi,
+            (px / per_label.max(1)).clamp(2, 12) as usize,
+        )
+    }
 }
 
 #[cfg(test)]

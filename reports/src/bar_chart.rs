@@ -2,6 +2,7 @@
 //! trajectory: ours vs paper for each method). Missing values leave a gap.
 
 use std::ops::Range;
+use std::path::Path;
 
 use plotters::coord::Shift;
 use plotters::element::Text;
@@ -10,16 +11,16 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::RGBColor;
 use serde::{Deserialize, Serialize};
 
-use crate::axis::{self, Margins, MeshText, Ticks};
+use crate::axis::{self, linear_axis, log_axis, ticks_for, Margins, MeshText, Ticks};
+use crate::chart::{Chart, Draw};
+use crate::check;
 use crate::color::Rgb;
+use crate::data::{Format, LegendPosition, RenderedFiles, Series, Size};
 use crate::error::{de, DrawResult, Error, Result};
-use crate::figure::{check, impl_render_methods, LegendPosition, Series, Size};
 use crate::frame::{Axis, Frame, PxRect};
 use crate::legend::{self, Entry, Glyph};
-use crate::line_chart::{linear_axis, log_axis, ticks_for};
 use crate::marks::{Group, Marks};
 use crate::paint::{bar_rect, draw_bar, looks, Coverage};
-use crate::render::Draw;
 use crate::style::{method_color, paper_tint};
 use crate::theme::{fmt_value, Theme};
 
@@ -169,7 +170,7 @@ impl BarChart {
     }
 }
 
-impl Draw for BarChart {
+impl Chart for BarChart {
     fn title(&self) -> &str {
         &self.title
     }
@@ -202,7 +203,9 @@ impl Draw for BarChart {
     fn default_size(&self) -> Size {
         Size::new(1000, 620)
     }
+}
 
+impl Draw for BarChart {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, marks: &Marks) -> DrawResult {
         let (min, max) = self
             .present_values()
@@ -385,7 +388,50 @@ fn linear_bar_range(min: f64, max: f64) -> Range<f64> {
     lo..hi
 }
 
-impl_render_methods!(BarChart);
+/// The [`Chart`] rendering methods as inherent methods, so callers need not
+/// import the trait.
+impl BarChart {
+    /// Checks the data without drawing anything ([`Chart::validate`]).
+    ///
+    /// # Errors
+    /// See [`Chart::validate`].
+    pub fn validate(&self) -> Result<()> {
+        Chart::validate(self)
+    }
+
+    /// Renders to `path` in `format`, atomically ([`Chart::render`]).
+    ///
+    /// # Errors
+    /// See [`Chart::render`].
+    pub fn render(&self, path: impl AsRef<Path>, format: Format, size: Size) -> Result<()> {
+        Chart::render(self, path, format, size)
+    }
+
+    /// Renders to an SVG document in memory ([`Chart::render_svg_string`]).
+    ///
+    /// # Errors
+    /// See [`Chart::render`].
+    pub fn render_svg_string(&self, size: Size) -> Result<String> {
+        Chart::render_svg_string(self, size)
+    }
+
+    /// Writes `<stem>.png` and `<stem>.svg` at the default size; a trailing
+    /// `.png` / `.svg` on `stem` is replaced ([`Chart::save`]).
+    ///
+    /// # Errors
+    /// See [`Chart::render`].
+    pub fn save(&self, stem: impl AsRef<Path>) -> Result<RenderedFiles> {
+        Chart::save(self, stem)
+    }
+
+    /// Like `save` with an explicit size ([`Chart::save_sized`]).
+    ///
+    /// # Errors
+    /// See [`Chart::render`].
+    pub fn save_sized(&self, stem: impl AsRef<Path>, size: Size) -> Result<RenderedFiles> {
+        Chart::save_sized(self, stem, size)
+    }
+}
 
 #[cfg(test)]
 mod tests {

@@ -9,8 +9,8 @@ use plotters::prelude::{DrawingArea, DrawingBackend};
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{Color, RGBColor, BLACK, WHITE};
 
+use crate::data::{LegendPosition, SeriesStyle};
 use crate::error::{de, DrawResult};
-use crate::figure::{LegendPosition, SeriesStyle};
 use crate::frame::{dash, round, PxRect};
 use crate::paint::{Coverage, Look};
 use crate::theme::Theme;

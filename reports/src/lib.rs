@@ -4,12 +4,14 @@
 //!
 //! It depends on none of the project's other crates: callers convert their
 //! results into the plain types here ([`LineChart`], [`TrajectoryPlot`],
-//! [`BarChart`], [`Table`], [`Report`]). All data is validated before any file
-//! is created (bad data gives an [`Error`] naming the chart and series, never
-//! a panic), every file is written atomically (temporary file in the same
-//! folder, then rename), and text is drawn with an embedded DejaVu Sans font
-//! (`assets/LICENSE-DejaVu.txt`), so output never depends on the fonts
-//! installed on the machine.
+//! [`BarChart`], [`Table`], [`Report`]). Every chart kind implements the
+//! [`Chart`] trait (validate, render, save; also available as inherent
+//! methods) and [`Figure`] holds any of them. All data is validated before
+//! any file is created (bad data gives an [`Error`] naming the chart and
+//! series, never a panic), every file is written atomically (temporary file
+//! in the same folder, then rename), and text is drawn with an embedded
+//! DejaVu Sans font (`assets/LICENSE-DejaVu.txt`), so output never depends
+//! on the fonts installed on the machine.
 //!
 //! Colours: a caller sets a series' colour (`with_color`, the benchmarks
 //! take theirs from the Okabe–Ito based [`PALETTE`] through their method
@@ -59,11 +61,21 @@
 //! # }
 //! ```
 
+// Modules by layer; each uses only modules of its own or a lower layer.
+// - plain data and helpers: error, color, style, data, check, escape, frame,
+//   font, atomic
+// - drawing: theme, marks, axis, paint, legend, and chart (the `Chart`
+//   trait and the render pipeline)
+// - chart kinds: line_chart, bar_chart, trajectory, then figure (any kind)
+// - documents: html, table, report; svg_check reads rendered SVGs
 mod atomic;
 mod axis;
 mod bar_chart;
 mod base64;
+mod chart;
+mod check;
 mod color;
+mod data;
 mod error;
 mod escape;
 mod figure;
@@ -74,7 +86,6 @@ mod legend;
 mod line_chart;
 mod marks;
 mod paint;
-mod render;
 mod report;
 mod style;
 pub mod svg_check;
@@ -84,10 +95,12 @@ mod trajectory;
 
 pub use atomic::{write_atomic, write_json};
 pub use bar_chart::{BarChart, BarGroup};
+pub use chart::Chart;
 pub use color::{ciede2000, ciede2000_lab, srgb_to_lab, tint, Lab, Rgb};
+pub use data::{Band, Format, LegendPosition, RenderedFiles, Series, SeriesStyle, Size};
 pub use error::{Error, Result};
 pub use escape::escape_html;
-pub use figure::{Band, Figure, Format, LegendPosition, RenderedFiles, Series, SeriesStyle, Size};
+pub use figure::Figure;
 pub use line_chart::LineChart;
 pub use report::{Block, Report, ReportFiles, Section};
 pub use style::{

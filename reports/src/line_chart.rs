@@ -1,21 +1,25 @@
 //! Line charts: curves over a shared x axis with optional confidence bands and
 //! a logarithmic y axis (ATE over time, parameter sweeps, training losses).
 
+use std::path::Path;
+
 use plotters::coord::Shift;
 use plotters::prelude::{DrawingArea, DrawingBackend};
 use plotters::style::RGBColor;
 use serde::{Deserialize, Serialize};
 
-use crate::axis::{self, linear_ticks, log_extent, log_ticks, Margins, MeshText, Ticks};
+use crate::axis::{self, linear_axis, log_axis, ticks_for, Margins, MeshText};
+use crate::chart::{Chart, Draw};
+use crate::check;
+use crate::data::{Band, Format, LegendPosition, RenderedFiles, Series, SeriesStyle, Size};
 use crate::error::{DrawResult, Error, Result};
-use crate::figure::{check, impl_render_methods, Band, LegendPosition, Series, SeriesStyle, Size};
 use crate::frame::{Axis, Frame};
 use crate::legend::{self, Entry, Glyph};
 use crate::marks::{Group, Marks};
-use crate::paint::{band_polygon, draw_band, draw_shapes, looks, series_shapes, Coverage};
-use crate::render::Draw;
-use crate::style::is_truth;
-use crate::theme::{checked_linear, linear_range, Theme};
+use crate::paint::{
+    band_polygon, draw_band, draw_order, draw_shapes, looks, series_shapes, Coverage,
+};
+use crate::theme::{linear_range, Theme};
 
 /// A line chart. Build with [`LineChart::new`] (which requires the axis
 /// labels, units included, e.g. `"time [s]"`) and the `with_*` methods.
@@ -144,35 +148,7 @@ impl LineChart {
     }
 }
 
-/// A checked linear axis.
-pub(crate) fn linear_axis(lo: f64, hi: f64) -> std::result::Result<Axis, String> {
-    let (lo, hi) = checked_linear(lo, hi)?;
-    Ok(Axis { lo, hi, log: false })
-}
-
-/// A checked log axis covering `min..=max` (see [`log_extent`]).
-pub(crate) fn log_axis(min: f64, max: f64, pad: f64) -> std::result::Result<Axis, String> {
-    let (lo, hi) = log_extent(min, max, pad);
-    if !(lo.is_normal() && lo > 0.0 && hi.is_finite()) {
-        return Err(format!("log axis range {min:e}..{max:e} cannot be drawn"));
-    }
-    Ok(Axis { lo, hi, log: true })
-}
-
-/// Ticks for an axis drawn over `px` pixels, one label per `per_label` px.
-pub(crate) fn ticks_for(axis: &Axis, px: u32, per_label: u32) -> Ticks {
-    if axis.log {
-        log_ticks(axis.lo, axis.hi)
-    } else {
-        linear_ticks(
-            axis.lo,
-            axis.hi,
-            (px / per_label.max(1)).clamp(2, 12) as usize,
-        )
-    }
-}
-
-impl Draw for LineChart {
+impl Chart for LineChart {
     fn title(&self) -> &str {
         &self.title
     }
@@ -217,7 +193,9 @@ impl Draw for LineChart {
     fn default_size(&self) -> Size {
         Size::new(1000, 620)
     }
+}
 
+impl Draw for LineChart {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, marks: &Marks) -> DrawResult {
         let theme = Theme::for_dims(root.dim_in_pixel());
         let area = theme.titled(root, &self.title)?;
@@ -304,21 +282,47 @@ impl Draw for LineChart {
     }
 }
 
-/// Drawing order: pointwise series first (underneath), then lines, the
-/// ground truth last, on top.
-pub(crate) fn draw_order(series: &[&Series]) -> Vec<usize> {
-    let rank = |s: &Series| {
-        if is_truth(&s.name) {
-            2
-        } else if s.style.is_pointwise() {
-            0
-        } else {
-            1
-        }
-    };
-    let mut idx: Vec<usize> = (0..series.len()).collect();
-    idx.sort_by_key(|&i| rank(series[i]));
-    idx
-}
+/// The [`Chart`] rendering methods as inherent methods, so callers need not
+/// import the trait.
+impl LineChart {
+    /// Checks the data without drawing anything ([`Chart::validate`]).
+    ///
+    /// # Errors
+    /// See [`Chart::validate`].
+    pub fn validate(&self) -> Result<()> {
+        Chart::validate(self)
+    }
 
-impl_render_methods!(LineChart);
+    /// Renders to `path` in `format`, atomically ([`Chart::render`]).
+    ///
+    /// # Errors
+    /// See [`Chart::render`].
+    pub fn render(&self, path: impl AsRef<Path>, format: Format, size: Size) -> Result<()> {
+        Chart::render(self, path, format, size)
+    }
+
+    /// Renders to an SVG document in memory ([`Chart::render_svg_string`]).
+    ///
+    /// # Errors
+    /// See [`Chart::render`].
+    pub fn render_svg_string(&self, size: Size) -> Result<String> {
+        Chart::render_svg_string(self, size)
+    }
+
+    /// Writes `<stem>.png` and `<stem>.svg` at the default size; a trailing
+    /// `.png` / `.svg` on `stem` is replaced ([`Chart::save`]).
+    ///
+    /// # Errors
+    /// See [`Chart::render`].
+    pub fn save(&self, stem: impl AsRef<Path>) -> Result<RenderedFiles> {
+        Chart::save(self, stem)
+    }
+
+    /// Like `save` with an explicit size ([`Chart::save_sized`]).
+    ///
+    /// # Errors
+    /// See [`Chart::render`].
+    pub fn save_sized(&self, stem: impl AsRef<Path>, size: Size) -> Result<RenderedFiles> {
+        Chart::save_sized(self, stem, size)
+    }
+}

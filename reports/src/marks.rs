@@ -55,8 +55,11 @@ impl Group {
 const END: RGBColor = RGBColor(1, 2, 7);
 
 /// Records group marks while a chart is drawn.
+///
+/// `pub` only because the sealed `Draw` trait names it; this module is
+/// private, so it is not part of the crate's API.
 #[derive(Debug, Default)]
-pub(crate) struct Marks {
+pub struct Marks {
     enabled: bool,
     opened: RefCell<Vec<(Group, String)>>,
 }

@@ -7,11 +7,13 @@ use plotters::element::{Circle, PathElement, Polygon, Rectangle};
 use plotters::prelude::{DrawingArea, DrawingBackend};
 use plotters::style::{Color, RGBColor};
 
+use crate::color::Rgb;
+use crate::data::{Series, SeriesStyle};
 use crate::error::{de, DrawResult};
-use crate::figure::SeriesStyle;
 use crate::frame::{
     clip_polygon, clip_polyline, clip_rect, clip_segment, dash, round, Frame, Px, PxRect,
 };
+use crate::style::{figure_colors, is_extension_tone, is_truth, DASH_CUE_ABOVE};
 use crate::theme::Theme;
 
 /// How one series is drawn.
@@ -270,16 +272,14 @@ pub(crate) fn draw_bar<DB: DrawingBackend>(
 /// The looks of a figure's series: report-wide colours made distinct per
 /// figure (the ground truth first, so it keeps black), dashes as a second
 /// cue for the palette's extension tones in crowded figures.
-pub(crate) fn looks(series: &[&crate::figure::Series]) -> Vec<Look> {
-    use crate::style::{figure_colors, is_extension_tone, is_truth, DASH_CUE_ABOVE};
+pub(crate) fn looks(series: &[&Series]) -> Vec<Look> {
     let mut order: Vec<usize> = (0..series.len())
         .filter(|&i| is_truth(&series[i].name))
         .collect();
     order.extend((0..series.len()).filter(|&i| !is_truth(&series[i].name)));
-    let preferred: Vec<crate::color::Rgb> =
-        order.iter().map(|&i| series[i].resolved_color()).collect();
+    let preferred: Vec<Rgb> = order.iter().map(|&i| series[i].resolved_color()).collect();
     let assigned = figure_colors(&preferred);
-    let mut colors = vec![crate::color::Rgb::new(0, 0, 0); series.len()];
+    let mut colors = vec![Rgb::new(0, 0, 0); series.len()];
     for (k, &i) in order.iter().enumerate() {
         colors[i] = assigned[k];
     }
@@ -293,6 +293,23 @@ pub(crate) fn looks(series: &[&crate::figure::Series]) -> Vec<Look> {
             dash_cue: crowded && is_extension_tone(c),
         })
         .collect()
+}
+
+/// Drawing order: pointwise series first (underneath), then lines, the
+/// ground truth last, on top.
+pub(crate) fn draw_order(series: &[&Series]) -> Vec<usize> {
+    let rank = |s: &Series| {
+        if is_truth(&s.name) {
+            2
+        } else if s.style.is_pointwise() {
+            0
+        } else {
+            1
+        }
+    };
+    let mut idx: Vec<usize> = (0..series.len()).collect();
+    idx.sort_by_key(|&i| rank(series[i]));
+    idx
 }
 
 #[cfg(test)]

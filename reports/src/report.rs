@@ -10,11 +10,11 @@ use serde::{Deserialize, Serialize};
 
 use crate::atomic::write_atomic;
 use crate::base64;
+use crate::data::{with_format_extension, Format};
 use crate::error::{Error, Result};
 use crate::escape::escape_html;
-use crate::figure::{Figure, Format};
+use crate::figure::Figure;
 use crate::html::{page, prose_to_html};
-use crate::render::with_format_extension;
 use crate::table::{md_text, Table};
 
 /// One item of a section, kept in insertion order.

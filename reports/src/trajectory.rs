@@ -4,6 +4,8 @@
 //! pointwise series (see [`crate::SeriesStyle::Points`]) are drawn as points
 //! under the lines, and the ground truth last, in black, on top.
 
+use std::path::Path;
+
 use plotters::coord::Shift;
 use plotters::element::Text;
 use plotters::prelude::{DrawingArea, DrawingBackend};
@@ -11,14 +13,14 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use serde::{Deserialize, Serialize};
 
 use crate::axis::{self, linear_ticks, Margins, MeshText, Ticks};
+use crate::chart::{Chart, Draw};
+use crate::check;
+use crate::data::{Format, LegendPosition, RenderedFiles, Series, Size};
 use crate::error::{de, DrawResult, Error, Result};
-use crate::figure::{check, impl_render_methods, LegendPosition, Series, Size};
 use crate::frame::{Axis, Frame};
 use crate::legend::{self, Entry, Glyph};
-use crate::line_chart::draw_order;
 use crate::marks::{Group, Marks};
-use crate::paint::{draw_shapes, looks, series_shapes, Coverage, Shapes};
-use crate::render::Draw;
+use crate::paint::{draw_order, draw_shapes, looks, series_shapes, Coverage, Shapes};
 use crate::style::is_truth;
 use crate::theme::{checked_linear, Theme};
 
@@ -141,7 +143,7 @@ pub(crate) fn equal_aspect_view(
     }
 }
 
-impl Draw for TrajectoryPlot {
+impl Chart for TrajectoryPlot {
     fn title(&self) -> &str {
         &self.title
     }
@@ -176,7 +178,9 @@ impl Draw for TrajectoryPlot {
     fn default_size(&self) -> Size {
         Size::new(900, 800)
     }
+}
 
+impl Draw for TrajectoryPlot {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, marks: &Marks) -> DrawResult {
         let theme = Theme::for_dims(root.dim_in_pixel());
         let area = theme.titled(root, &self.title)?;
@@ -337,7 +341,50 @@ impl Draw for TrajectoryPlot {
     }
 }
 
-impl_render_methods!(TrajectoryPlot);
+/// The [`Chart`] rendering methods as inherent methods, so callers need not
+/// import the trait.
+impl TrajectoryPlot {
+    /// Checks the data without drawing anything ([`Chart::validate`]).
+    ///
+    /// # Errors
+    /// See [`Chart::validate`].
+    pub fn validate(&self) -> Result<()> {
+        Chart::validate(self)
+    }
+
+    /// Renders to `path` in `format`, atomically ([`Chart::render`]).
+    ///
+    /// # Errors
+    /// See [`Chart::render`].
+    pub fn render(&self, path: impl AsRef<Path>, format: Format, size: Size) -> Result<()> {
+        Chart::render(self, path, format, size)
+    }
+
+    /// Renders to an SVG document in memory ([`Chart::render_svg_string`]).
+    ///
+    /// # Errors
+    /// See [`Chart::render`].
+    pub fn render_svg_string(&self, size: Size) -> Result<String> {
+        Chart::render_svg_string(self, size)
+    }
+
+    /// Writes `<stem>.png` and `<stem>.svg` at the default size; a trailing
+    /// `.png` / `.svg` on `stem` is replaced ([`Chart::save`]).
+    ///
+    /// # Errors
+    /// See [`Chart::render`].
+    pub fn save(&self, stem: impl AsRef<Path>) -> Result<RenderedFiles> {
+        Chart::save(self, stem)
+    }
+
+    /// Like `save` with an explicit size ([`Chart::save_sized`]).
+    ///
+    /// # Errors
+    /// See [`Chart::render`].
+    pub fn save_sized(&self, stem: impl AsRef<Path>, size: Size) -> Result<RenderedFiles> {
+        Chart::save_sized(self, stem, size)
+    }
+}
 
 #[cfg(test)]
 mod tests {

@@ -5,7 +5,8 @@ use std::fs;
 use std::path::Path;
 
 use reports::{
-    Band, BarChart, BarGroup, Error, Format, LineChart, Series, SeriesStyle, Size, TrajectoryPlot,
+    Band, BarChart, BarGroup, Chart, Error, Figure, Format, LineChart, Series, SeriesStyle, Size,
+    TrajectoryPlot,
 };
 
 const SMALL: Size = Size::new(480, 320);
@@ -414,4 +415,32 @@ fn single_point_series_renders_without_panicking() {
     c.render_svg_string(SMALL).unwrap();
     let t = TrajectoryPlot::new("still").with_series(Series::new("GT", vec![1.0], vec![1.0]));
     t.render_svg_string(SMALL).unwrap();
+}
+
+/// Renders through the `Chart` trait only, as generic code would.
+fn svg_via_trait<C: Chart>(chart: &C) -> String {
+    chart.render_svg_string(SMALL).unwrap()
+}
+
+#[test]
+fn figure_renders_the_same_svg_as_the_chart_it_holds() {
+    let kinds: Vec<(&str, Figure, String)> = vec![
+        ("line", ate_chart().into(), svg_via_trait(&ate_chart())),
+        (
+            "trajectory",
+            drifting_trajectory().into(),
+            svg_via_trait(&drifting_trajectory()),
+        ),
+        ("bar", bars().into(), svg_via_trait(&bars())),
+    ];
+    let mut distinct = std::collections::HashSet::new();
+    for (kind, figure, direct) in &kinds {
+        assert_eq!(&svg_via_trait(figure), direct, "{kind}");
+        assert!(
+            distinct.insert(direct.clone()),
+            "{kind}: same SVG as another kind"
+        );
+    }
+    assert_eq!(Chart::title(&kinds[0].1), ate_chart().title);
+    assert_eq!(Chart::default_size(&kinds[1].1), Size::new(900, 800));
 }

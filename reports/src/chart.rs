@@ -1,5 +1,6 @@
-//! Rendering plumbing shared by every chart: validation, font registration,
-//! PNG/SVG backends, panic containment and atomic output.
+//! The [`Chart`] trait every chart kind implements, and the rendering
+//! behind its provided methods: validation, font registration, PNG/SVG
+//! backends, panic containment and atomic output.
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
@@ -9,25 +10,101 @@ use plotters::prelude::{BitMapBackend, DrawingArea, DrawingBackend, IntoDrawingA
 use plotters::style::WHITE;
 
 use crate::atomic;
+use crate::data::{with_format_extension, Format, RenderedFiles, Size};
 use crate::error::{de, DrawResult, Error, Result};
-use crate::figure::{Format, RenderedFiles, Size};
 use crate::font;
 use crate::marks::{self, Marks};
 
-/// What a chart kind implements to be rendered by this module.
-pub(crate) trait Draw {
-    /// Chart title (used in error messages).
-    fn title(&self) -> &str;
-    /// Checks the data; called before any file is created.
-    fn validate(&self) -> Result<()>;
-    /// Size used by `save`.
-    fn default_size(&self) -> Size;
+/// The drawing half of a chart kind. Sealed: this module is private, so only
+/// the chart kinds of this crate implement it (and with it [`Chart`]).
+pub trait Draw {
     /// Draws onto a white root area, marking plot and series groups in
     /// `marks` (which emits them only for SVG).
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, marks: &Marks) -> DrawResult;
 }
 
-fn prepare<C: Draw>(chart: &C, size: Size) -> Result<()> {
+/// A chart that can be checked and rendered to PNG and SVG: implemented by
+/// [`LineChart`](crate::LineChart), [`TrajectoryPlot`](crate::TrajectoryPlot),
+/// [`BarChart`](crate::BarChart) and [`Figure`](crate::Figure) (which
+/// dispatches to the chart it holds).
+///
+/// The chart kinds also have these methods as inherent methods, so calling
+/// them needs no import of this trait; the trait is for code generic over
+/// chart kinds. It is sealed: the drawing itself is internal to the crate.
+///
+/// Every rendering method validates the size and the data first, so bad
+/// data creates no file; files are written atomically (temporary file in
+/// the same folder, then rename).
+///
+/// ```
+/// use reports::{BarChart, BarGroup, Chart, LineChart, Series, Size};
+///
+/// /// Works for every chart kind.
+/// fn svg_bytes(chart: &impl Chart) -> reports::Result<usize> {
+///     Ok(chart.render_svg_string(Size::new(400, 300))?.len())
+/// }
+///
+/// # fn main() -> reports::Result<()> {
+/// let line = LineChart::new("ATE", "time [s]", "ATE [m]")
+///     .with_series(Series::new("PiDR", vec![0.0, 1.0], vec![0.0, 2.0]));
+/// let bars = BarChart::new("Final error", "error [m]", vec!["traj 1".into()])
+///     .with_group(BarGroup::new("PiDR", vec![Some(5.0)]));
+/// assert!(svg_bytes(&line)? > 0 && svg_bytes(&bars)? > 0);
+/// assert_eq!(Chart::title(&bars), "Final error");
+/// # Ok(())
+/// # }
+/// ```
+pub trait Chart: Draw {
+    /// The chart's title (also used in error messages).
+    fn title(&self) -> &str;
+
+    /// Checks the data without drawing anything.
+    ///
+    /// # Errors
+    /// The first problem found ([`Error::NoData`], [`Error::EmptySeries`],
+    /// [`Error::LengthMismatch`], [`Error::NonFinite`], ...), naming the
+    /// chart and series.
+    fn validate(&self) -> Result<()>;
+
+    /// Size used by [`Chart::save`].
+    fn default_size(&self) -> Size;
+
+    /// Renders to `path` in `format` (atomically: temp file + rename).
+    ///
+    /// # Errors
+    /// [`Error::InvalidSize`], a validation error, or an I/O or
+    /// [`Error::Render`] error naming `path`.
+    fn render(&self, path: impl AsRef<Path>, format: Format, size: Size) -> Result<()> {
+        render_file(self, path.as_ref(), format, size)
+    }
+
+    /// Renders to an SVG document in memory.
+    ///
+    /// # Errors
+    /// As [`Chart::render`].
+    fn render_svg_string(&self, size: Size) -> Result<String> {
+        render_svg(self, size, None)
+    }
+
+    /// Writes `<stem>.png` and `<stem>.svg` at the default size. A trailing
+    /// `.png` / `.svg` extension on `stem` is replaced, anything else is kept.
+    ///
+    /// # Errors
+    /// As [`Chart::render`].
+    fn save(&self, stem: impl AsRef<Path>) -> Result<RenderedFiles> {
+        save_both(self, stem.as_ref(), self.default_size())
+    }
+
+    /// Like [`Chart::save`] with an explicit size.
+    ///
+    /// # Errors
+    /// As [`Chart::render`].
+    fn save_sized(&self, stem: impl AsRef<Path>, size: Size) -> Result<RenderedFiles> {
+        save_both(self, stem.as_ref(), size)
+    }
+}
+
+fn prepare<C: Chart + ?Sized>(chart: &C, size: Size) -> Result<()> {
     size.validate()?;
     chart.validate()?;
     font::ensure_registered()
@@ -50,7 +127,7 @@ fn guarded(path: &Path, f: impl FnOnce() -> DrawResult) -> Result<()> {
     })
 }
 
-fn draw_root<C: Draw, DB: DrawingBackend>(
+fn draw_root<C: Draw + ?Sized, DB: DrawingBackend>(
     chart: &C,
     root: DrawingArea<DB, Shift>,
     marks: &Marks,
@@ -61,7 +138,7 @@ fn draw_root<C: Draw, DB: DrawingBackend>(
 }
 
 /// Renders an SVG document into memory; `path` only labels errors.
-pub(crate) fn render_svg<C: Draw>(chart: &C, size: Size, path: Option<&Path>) -> Result<String> {
+fn render_svg<C: Chart + ?Sized>(chart: &C, size: Size, path: Option<&Path>) -> Result<String> {
     prepare(chart, size)?;
     let label = path.map_or_else(|| PathBuf::from("<svg string>"), Path::to_path_buf);
     let mut out = String::new();
@@ -74,7 +151,7 @@ pub(crate) fn render_svg<C: Draw>(chart: &C, size: Size, path: Option<&Path>) ->
 }
 
 /// Renders to `path` atomically.
-pub(crate) fn render_file<C: Draw>(
+fn render_file<C: Chart + ?Sized>(
     chart: &C,
     path: &Path,
     format: Format,
@@ -100,21 +177,8 @@ pub(crate) fn render_file<C: Draw>(
     }
 }
 
-/// `stem` with its `.png`/`.svg` extension (if any) replaced by `format`'s.
-pub(crate) fn with_format_extension(stem: &Path, format: Format) -> PathBuf {
-    let base = if Format::from_path(stem).is_some() {
-        stem.with_extension("")
-    } else {
-        stem.to_path_buf()
-    };
-    let mut s = base.into_os_string();
-    s.push(".");
-    s.push(format.extension());
-    PathBuf::from(s)
-}
-
 /// Writes both `<stem>.png` and `<stem>.svg`.
-pub(crate) fn save_both<C: Draw>(chart: &C, stem: &Path, size: Size) -> Result<RenderedFiles> {
+fn save_both<C: Chart + ?Sized>(chart: &C, stem: &Path, size: Size) -> Result<RenderedFiles> {
     let png = with_format_extension(stem, Format::Png);
     let svg = with_format_extension(stem, Format::Svg);
     render_file(chart, &png, Format::Png, size)?;
@@ -150,17 +214,5 @@ mod tests {
         let with_title = dark_pixels_in_top_rows("TITLE WWW", 30);
         let without = dark_pixels_in_top_rows("", 30);
         assert!(with_title > without + 40, "{with_title} vs {without}");
-    }
-
-    #[test]
-    fn with_format_extension_replaces_only_image_extensions() {
-        let p = |s: &str, f| with_format_extension(Path::new(s), f);
-        assert_eq!(p("out/ate", Format::Png), PathBuf::from("out/ate.png"));
-        assert_eq!(p("out/ate.svg", Format::Png), PathBuf::from("out/ate.png"));
-        assert_eq!(p("out/ate.PNG", Format::Svg), PathBuf::from("out/ate.svg"));
-        assert_eq!(
-            p("out/sigma_0.5", Format::Svg),
-            PathBuf::from("out/sigma_0.5.svg")
-        );
     }
 }
