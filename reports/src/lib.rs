@@ -71,7 +71,6 @@
 mod atomic;
 mod axis;
 mod bar_chart;
-mod base64;
 mod chart;
 mod check;
 mod color;

@@ -9,7 +9,6 @@ use std::path::{Component, Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::atomic::write_atomic;
-use crate::base64;
 use crate::data::{with_format_extension, Format};
 use crate::error::{Error, Result};
 use crate::escape::escape_html;
@@ -390,6 +389,22 @@ mod tests {
             url_path(Path::new("figs/ate run (1).png")),
             "figs/ate%20run%20%281%29.png"
         );
+    }
+
+    #[test]
+    fn data_uri_is_padded_standard_base64_with_the_mime_type() {
+        let dir = tempfile::tempdir().unwrap();
+        let svg = dir.path().join("a.svg");
+        // 0xff 0xfe 0xfd uses `/` (standard, not URL-safe alphabet); the
+        // trailing byte needs `==` padding.
+        fs::write(&svg, [0xff, 0xfe, 0xfd, b'f']).unwrap();
+        assert_eq!(
+            data_uri(&svg).unwrap(),
+            "data:image/svg+xml;base64,//79Zg=="
+        );
+        let png = dir.path().join("b.png");
+        fs::write(&png, b"foobar").unwrap();
+        assert_eq!(data_uri(&png).unwrap(), "data:image/png;base64,Zm9vYmFy");
     }
 
     #[test]

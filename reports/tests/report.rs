@@ -71,6 +71,30 @@ fn index_html_embeds_every_figure_without_external_resources() {
 }
 
 #[test]
+fn index_html_images_decode_to_the_figure_files_they_embed() {
+    let dir = tempfile::tempdir().unwrap();
+    let files = report_with_external_figure(dir.path())
+        .write(dir.path())
+        .unwrap();
+    let html = fs::read_to_string(&files.html).unwrap();
+    let payloads: Vec<&str> = html
+        .split("<img src=\"data:")
+        .skip(1)
+        .map(|rest| {
+            let uri = &rest[..rest.find('"').unwrap()];
+            &uri[uri.find(";base64,").unwrap() + ";base64,".len()..]
+        })
+        .collect();
+    // In document order: the rendered line chart, the given SVG, the bars.
+    let embedded = ["figs/ate.png", "pre/given.svg", "figs/bars.png"];
+    assert_eq!(payloads.len(), embedded.len());
+    for (payload, rel) in payloads.iter().zip(embedded) {
+        let decoded = base64::decode(payload).unwrap_or_else(|e| panic!("{rel}: {e}"));
+        assert_eq!(decoded, fs::read(dir.path().join(rel)).unwrap(), "{rel}");
+    }
+}
+
+#[test]
 fn index_html_escapes_text_when_it_contains_markup() {
     let dir = tempfile::tempdir().unwrap();
     let files = report_with_external_figure(dir.path())
