@@ -15,9 +15,9 @@ use plotters::element::Rectangle;
 use plotters::prelude::{DrawingArea, DrawingBackend};
 use plotters::style::{Color, RGBColor};
 
+use crate::error::{de, DrawResult};
+use crate::escape::escape_html;
 use crate::frame::{round, PxRect};
-use crate::html::escape_html;
-use crate::render::{de, DrawResult};
 
 /// What a marked group holds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -55,8 +55,11 @@ impl Group {
 const END: RGBColor = RGBColor(1, 2, 7);
 
 /// Records group marks while a chart is drawn.
+///
+/// `pub` only because the sealed `Draw` trait names it; this module is
+/// private, so it is not part of the crate's API.
 #[derive(Debug, Default)]
-pub(crate) struct Marks {
+pub struct Marks {
     enabled: bool,
     opened: RefCell<Vec<(Group, String)>>,
 }

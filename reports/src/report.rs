@@ -9,11 +9,11 @@ use std::path::{Component, Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::atomic::write_atomic;
-use crate::base64;
+use crate::data::{with_format_extension, Format};
 use crate::error::{Error, Result};
-use crate::figure::{Figure, Format};
-use crate::html::{escape_html, page, prose_to_html};
-use crate::render::with_format_extension;
+use crate::escape::escape_html;
+use crate::figure::Figure;
+use crate::html::{page, prose_to_html};
 use crate::table::{md_text, Table};
 
 /// One item of a section, kept in insertion order.
@@ -389,6 +389,22 @@ mod tests {
             url_path(Path::new("figs/ate run (1).png")),
             "figs/ate%20run%20%281%29.png"
         );
+    }
+
+    #[test]
+    fn data_uri_is_padded_standard_base64_with_the_mime_type() {
+        let dir = tempfile::tempdir().unwrap();
+        let svg = dir.path().join("a.svg");
+        // 0xff 0xfe 0xfd uses `/` (standard, not URL-safe alphabet); the
+        // trailing byte needs `==` padding.
+        fs::write(&svg, [0xff, 0xfe, 0xfd, b'f']).unwrap();
+        assert_eq!(
+            data_uri(&svg).unwrap(),
+            "data:image/svg+xml;base64,//79Zg=="
+        );
+        let png = dir.path().join("b.png");
+        fs::write(&png, b"foobar").unwrap();
+        assert_eq!(data_uri(&png).unwrap(), "data:image/png;base64,Zm9vYmFy");
     }
 
     #[test]
