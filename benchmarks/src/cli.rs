@@ -138,7 +138,7 @@ pub struct SimulateArgs {
 /// Arguments of `navigate`.
 #[derive(Debug, Args)]
 pub struct NavigateArgs {
-    /// The method (ids of the registry, `crate::registry`).
+    /// The method: an id of the method registry (the README's "Methods" table).
     #[arg(long, value_parser = crate::registry::id_parser(|_| true))]
     pub method: String,
     /// IMU CSV file (t_s,f_x_mps2,f_y_mps2,f_z_mps2,w_x_radps,w_y_radps,w_z_radps).
@@ -152,16 +152,16 @@ pub struct NavigateArgs {
     /// ekf-nhc take a baselines config with one table per method (`[ins-2d]`: calibration;
     /// `[ins-3d]`: mechanization, origin_*, calibration; `[morpi-a]`/`[morpi-g]`: peak
     /// thresholds, heading, turn_threshold_deg, gain; `[ekf-nhc]`: filter, nhc, zupt); pidr-ekf
-    /// takes `[filter]`, update_rate_hz, the measurement-noise factor and R overrides; pidr and
-    /// morpi-pinn take none (the model holds the network).
+    /// takes `[filter]`, update_rate_hz, the measurement-noise factor and R overrides; pidr,
+    /// morpi-pinn and the floors take none (the model holds the network).
     #[arg(long)]
     pub config: Option<PathBuf>,
     /// Print the method's configuration keys with their default values (a valid --config
     /// file) and exit.
     #[arg(long)]
     pub show_config: bool,
-    /// Trained model directory (PiDR, PiDR-EKF, MoRPI-PINN), or a fitted MoRPI gain (morpi-a,
-    /// morpi-g), from `pidr-bench train`.
+    /// Trained model directory (PiDR, PiDR-EKF, MoRPI-PINN), a fitted MoRPI gain (morpi-a,
+    /// morpi-g) or a floor's training GT (train-mean, motion-prior), from `pidr-bench train`.
     #[arg(long)]
     pub model: Option<PathBuf>,
     /// Output CSV (truth schema).
