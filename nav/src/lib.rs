@@ -41,6 +41,7 @@ pub mod frames;
 pub mod imu;
 pub mod navigator;
 pub mod plausibility;
+pub mod pose;
 pub mod rates;
 pub mod so3;
 pub mod state;
@@ -54,5 +55,6 @@ pub use frames::{Body, Ecef, Frame, Imu, Nav, Rotation, Vec3};
 pub use imu::{
     increments_from_rates, so3_left_jacobian, CompensatedIncrement, ImuIncrement, ImuSample,
 };
-pub use navigator::{Navigator, PoseSample, Trajectory};
+pub use navigator::Navigator;
+pub use pose::{PoseSample, Trajectory};
 pub use rates::{increments_third_order, RateIntegrator};

@@ -16,7 +16,7 @@
 //! map from time and IMU sample to a pose) pass as long as they do not blow up.
 
 use crate::imu::ImuSample;
-use crate::navigator::PoseSample;
+use crate::pose::PoseSample;
 use crate::{Error, Result};
 
 /// An upper bound on gravity near the Earth's surface \[m/s^2\] (normal gravity is 9.78 at the

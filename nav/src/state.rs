@@ -3,7 +3,7 @@
 use crate::earth::{EarthPoint, Geodetic, LocalFrame};
 use crate::euler::Euler;
 use crate::frames::{Body, Nav, Rotation, Vec3};
-use crate::navigator::PoseSample;
+use crate::pose::PoseSample;
 
 /// State of the full (ellipsoidal Earth) mechanization.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -14,11 +14,11 @@
 //! and collocation rows) run side by side with `rayon::join`; their weight gradients are summed.
 //! The split is fixed, so results do not depend on the number of threads. The first layer
 //! (7 inputs) and its weight gradient are plain loops; the other products are candle's CPU gemm
-//! ([`BackendStorage::matmul`] with strided layouts, so transposes cost no copies).
+//! through the `gemm` module (strided layouts, so transposes cost no copies).
 
+use crate::gemm::{f32s, gemm, mat, mat_t};
 use crate::layout::TIME_COLUMN;
 use crate::mlp::{DropoutMasks, MlpShape};
-use candle_core::backend::BackendStorage;
 use candle_core::{CpuStorage, CustomOp2, Layout, Result, Shape, Tensor};
 use std::sync::{Arc, Mutex};
 
@@ -64,47 +64,6 @@ struct PartCache {
     x0: Vec<f32>,
     /// Activations after each hidden layer (rows x width): primal rows, then tangent rows.
     acts: Vec<CpuStorage>,
-}
-
-fn f32s(s: &CpuStorage) -> Result<&[f32]> {
-    match s {
-        CpuStorage::F32(v) => Ok(v),
-        other => Err(candle_core::Error::UnsupportedDTypeForOp(
-            other.dtype(),
-            "fused MLP (f32 only)",
-        )),
-    }
-}
-
-fn into_f32s(s: CpuStorage) -> Result<Vec<f32>> {
-    match s {
-        CpuStorage::F32(v) => Ok(v),
-        other => Err(candle_core::Error::UnsupportedDTypeForOp(
-            other.dtype(),
-            "fused MLP (f32 only)",
-        )),
-    }
-}
-
-/// Row-major (rows, cols) matrix starting at `offset` of its storage.
-pub(crate) fn mat(rows: usize, cols: usize, offset: usize) -> Layout {
-    Layout::new((rows, cols).into(), vec![cols, 1], offset)
-}
-
-/// Transpose view of a row-major (rows, cols) matrix at `offset`: shape (cols, rows).
-fn mat_t(rows: usize, cols: usize, offset: usize) -> Layout {
-    Layout::new((cols, rows).into(), vec![1, cols], offset)
-}
-
-/// C (m x n) = A (m x k) B (k x n) through candle's CPU gemm.
-pub(crate) fn gemm(
-    a: &CpuStorage,
-    la: &Layout,
-    b: &CpuStorage,
-    lb: &Layout,
-    (m, n, k): (usize, usize, usize),
-) -> Result<Vec<f32>> {
-    into_f32s(a.matmul(b, (1, m, n, k), la, lb)?)
 }
 
 fn lock_err<T>(_: T) -> candle_core::Error {

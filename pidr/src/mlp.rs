@@ -392,7 +392,7 @@ impl InferenceWeights {
     /// # Errors
     /// Candle errors (lengths).
     pub fn forward_rows(&self, x: &[f32], n: usize) -> Result<Vec<f32>> {
-        use crate::fused::{gemm, mat};
+        use crate::gemm::{gemm, mat};
         use candle_core::CpuStorage;
         let sh = &self.shape;
         if x.len() != n * sh.input_dim {

@@ -12,7 +12,7 @@ pub mod environment;
 pub mod error;
 pub mod errors;
 pub mod groundtruth;
-pub mod ideal;
+pub mod ideal_imu;
 pub mod io;
 pub mod motion;
 pub mod presets;

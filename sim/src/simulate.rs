@@ -7,11 +7,11 @@
 
 use crate::earth_model::EarthModel;
 use crate::groundtruth::sparse_ground_truth;
-use crate::ideal::{imu_point_pose, Mounting};
+use crate::ideal_imu::Mounting;
 use crate::rng::{StreamKey, Term};
 use crate::scenario::Scenario;
 pub use crate::truth::ImuStreams;
-use crate::truth::{Kinematics, Truth, TruthRun};
+use crate::truth::{imu_point_pose, Kinematics, Truth, TruthRun};
 use crate::Result;
 use nav::{Geodetic, ImuIncrement, ImuSample, LocalFrame, Trajectory};
 use rayon::prelude::*;
@@ -66,7 +66,7 @@ impl SimulationOutput {
         LocalFrame::new(self.origin)
     }
     /// The truth of IMU `index`'s own point and axes at every epoch (see
-    /// [`crate::ideal::imu_point_pose`]); `None` for an index out of range.
+    /// [`crate::truth::imu_point_pose`]); `None` for an index out of range.
     pub fn imu_truth(&self, index: usize) -> Option<Trajectory> {
         let imu = self.imus.get(index)?;
         let frame = self.frame();

@@ -82,7 +82,7 @@ fn closure_of_run(scenario: &Scenario, run_index: u64, planar: bool) -> Vec<Clos
         let truth: Vec<PoseSample> = run
             .kinematics
             .iter()
-            .map(|k| sim::ideal::imu_point_pose(k, &imu.mounting, &earth, &frame))
+            .map(|k| sim::truth::imu_point_pose(k, &imu.mounting, &earth, &frame))
             .collect();
         let sig = &run.imus[i];
         let c = match (earth, planar) {

@@ -12,7 +12,7 @@ pub use spec::{EarthModelKind, GroundTruthSpec, ImuSpec, OriginSpec, ScenarioSpe
 use crate::earth_model::EarthModel;
 use crate::environment::EnvironmentSpec;
 use crate::errors::{ImuErrorModel, ImuErrorSpec};
-use crate::ideal::Mounting;
+use crate::ideal_imu::Mounting;
 use crate::motion::Motion;
 use crate::validate::{finite3, in_range, invalid, non_negative, non_negative3, positive};
 use crate::{Error, Result};

@@ -1,5 +1,7 @@
-//! Truth generation: the kinematics of the body reference point at any time, and one pass at
-//! the IMU rate that produces the truth and the ideal IMU signals of every mounted IMU.
+//! Truth generation: the kinematics of the body reference point at any time, one pass at the
+//! IMU rate that produces the truth and the ideal IMU signals of every mounted IMU (the sensor
+//! model of [`crate::ideal_imu`] evaluated along the truth), and the truth of a mounted IMU's
+//! own point ([`imu_point_pose`]).
 //!
 //! Position is the integral of the analytic velocity (flat model: NED metres; full model:
 //! geodetic latitude, longitude and height from their rate equations), computed by Hermite
@@ -10,12 +12,12 @@
 mod geodetic;
 mod stepper;
 
-use crate::earth_model::EarthModel;
-use crate::ideal::{rotation_from_matrix, to_imu, Mounting, SensorNode};
+use crate::earth_model::{EarthModel, EarthTerms};
+use crate::ideal_imu::{to_imu, IdealImu, Mounting, SensorNode};
 use crate::motion::Motion;
 use crate::{Error, Result};
 use geodetic::Geo;
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use nav::{
     Body, Euler, Geodetic, ImuIncrement, ImuSample, LocalFrame, Nav, PoseSample, Rotation, Vec3,
 };
@@ -65,15 +67,49 @@ impl Kinematics {
     }
 }
 
-/// The ideal (error-free) output of one IMU: rate samples at every epoch t_0..t_N and
-/// increments over every interval (t_{k-1}, t_k], both in the IMU's own axes (tagged `Body`:
-/// for a navigator the IMU case is the body).
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct IdealImu {
-    /// Sampled specific force and angular rate (N + 1 samples).
-    pub rates: Vec<ImuSample>,
-    /// Integrated specific force and angular rate (N increments).
-    pub increments: Vec<ImuIncrement>,
+/// The truth of an IMU point: its position, its velocity in its own NED frame and the attitude
+/// of the IMU axes C_imu^n, given the reference-point truth `kin` (see [`Kinematics`]). The
+/// returned pose tags the IMU axes as `Body` (the navigator's body is the IMU case). For the
+/// full model the IMU point's geodetic position is exact (through ECEF) and its NED frame is its
+/// own (rotated from the reference point's by about |r| / R).
+pub fn imu_point_pose(
+    kin: &Kinematics,
+    mount: &Mounting,
+    model: &EarthModel,
+    frame: &LocalFrame,
+) -> PoseSample {
+    let c_b_n = kin.c_b_n.matrix();
+    let r = mount.lever_arm_b.vector();
+    let dr_n = c_b_n * r;
+    let c_imu_b = mount.c_imu_b.matrix();
+    match (model, kin.geodetic) {
+        (EarthModel::Full, Some(geo)) => {
+            let e = EarthTerms::at(geo.lat, geo.height);
+            let omega_en = e.transport_rate(&kin.v_n.vector());
+            let omega_eb_b = kin.omega_nb_b.vector() + c_b_n.transpose() * omega_en;
+            let v_ref_n = kin.v_n.vector() + c_b_n * omega_eb_b.cross(&r);
+            let c_e_n_ref = nav::earth::c_e_n(&geo).matrix();
+            let r_e = nav::earth::geodetic_to_ecef(&geo).vector() + c_e_n_ref.transpose() * dr_n;
+            let pos: Geodetic = nav::earth::ecef_to_geodetic(&Vec3::from_vector(r_e));
+            let c_e_n_imu = nav::earth::c_e_n(&pos).matrix();
+            let c_nref_nimu = c_e_n_imu * c_e_n_ref.transpose();
+            let c = c_nref_nimu * c_b_n * c_imu_b;
+            PoseSample {
+                t: kin.t,
+                p_n: frame.to_ned(&pos),
+                v_n: Vec3::from_vector(c_nref_nimu * v_ref_n),
+                c_b_n: rotation_from_matrix(&c),
+                geodetic: Some(pos),
+            }
+        }
+        _ => PoseSample {
+            t: kin.t,
+            p_n: Vec3::<Nav>::from_vector(kin.p_n.vector() + dr_n),
+            v_n: Vec3::from_vector(kin.v_n.vector() + c_b_n * kin.omega_nb_b.vector().cross(&r)),
+            c_b_n: rotation_from_matrix(&(c_b_n * c_imu_b)),
+            geodetic: None,
+        },
+    }
 }
 
 /// Which ideal IMU streams a truth pass produces.
@@ -325,6 +361,16 @@ impl Truth {
         }
         Ok(TruthRun { kinematics, imus })
     }
+}
+
+/// A rotation from an orthonormal matrix without re-orthonormalisation (fast, exact for the
+/// analytically built DCMs of this crate).
+pub(crate) fn rotation_from_matrix<A: nav::Frame, B: nav::Frame>(
+    m: &Matrix3<f64>,
+) -> Rotation<A, B> {
+    Rotation::from_quaternion(UnitQuaternion::from_rotation_matrix(
+        &nalgebra::Rotation3::from_matrix_unchecked(*m),
+    ))
 }
 
 #[cfg(test)]

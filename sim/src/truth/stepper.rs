@@ -26,7 +26,7 @@
 
 use super::geodetic::{rate_jet, Geo};
 use crate::earth_model::{EarthModel, EarthTerms};
-use crate::ideal::{sensor_node, Env, SensorNode};
+use crate::ideal_imu::{sensor_node, Env, SensorNode};
 use crate::motion::{BodyMotion, Motion};
 use nalgebra::Vector3;
 
