@@ -2,7 +2,6 @@
 //! trajectory: ours vs paper for each method). Missing values leave a gap.
 
 use std::ops::Range;
-use std::path::Path;
 
 use plotters::coord::Shift;
 use plotters::element::Text;
@@ -15,7 +14,7 @@ use crate::axis::{self, linear_axis, log_axis, ticks_for, Margins, MeshText, Tic
 use crate::chart::{Chart, Draw};
 use crate::check;
 use crate::color::Rgb;
-use crate::data::{Format, LegendPosition, RenderedFiles, Series, Size};
+use crate::data::{LegendPosition, Series, Size};
 use crate::error::{de, DrawResult, Error, Result};
 use crate::frame::{Axis, Frame, PxRect};
 use crate::legend::{self, Entry, Glyph};
@@ -386,51 +385,6 @@ fn linear_bar_range(min: f64, max: f64) -> Range<f64> {
         0.0
     };
     lo..hi
-}
-
-/// The [`Chart`] rendering methods as inherent methods, so callers need not
-/// import the trait.
-impl BarChart {
-    /// Checks the data without drawing anything ([`Chart::validate`]).
-    ///
-    /// # Errors
-    /// See [`Chart::validate`].
-    pub fn validate(&self) -> Result<()> {
-        Chart::validate(self)
-    }
-
-    /// Renders to `path` in `format`, atomically ([`Chart::render`]).
-    ///
-    /// # Errors
-    /// See [`Chart::render`].
-    pub fn render(&self, path: impl AsRef<Path>, format: Format, size: Size) -> Result<()> {
-        Chart::render(self, path, format, size)
-    }
-
-    /// Renders to an SVG document in memory ([`Chart::render_svg_string`]).
-    ///
-    /// # Errors
-    /// See [`Chart::render`].
-    pub fn render_svg_string(&self, size: Size) -> Result<String> {
-        Chart::render_svg_string(self, size)
-    }
-
-    /// Writes `<stem>.png` and `<stem>.svg` at the default size; a trailing
-    /// `.png` / `.svg` on `stem` is replaced ([`Chart::save`]).
-    ///
-    /// # Errors
-    /// See [`Chart::render`].
-    pub fn save(&self, stem: impl AsRef<Path>) -> Result<RenderedFiles> {
-        Chart::save(self, stem)
-    }
-
-    /// Like `save` with an explicit size ([`Chart::save_sized`]).
-    ///
-    /// # Errors
-    /// See [`Chart::render`].
-    pub fn save_sized(&self, stem: impl AsRef<Path>, size: Size) -> Result<RenderedFiles> {
-        Chart::save_sized(self, stem, size)
-    }
 }
 
 #[cfg(test)]

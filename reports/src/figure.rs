@@ -2,15 +2,13 @@
 //! generically (a report's sections). It implements [`Chart`] by
 //! dispatching each call to the chart it holds.
 
-use std::path::Path;
-
 use plotters::coord::Shift;
 use plotters::prelude::{DrawingArea, DrawingBackend};
 use serde::{Deserialize, Serialize};
 
 use crate::bar_chart::BarChart;
 use crate::chart::{Chart, Draw};
-use crate::data::{Format, RenderedFiles, Size};
+use crate::data::Size;
 use crate::error::{DrawResult, Result};
 use crate::line_chart::LineChart;
 use crate::marks::Marks;
@@ -79,60 +77,5 @@ impl Chart for Figure {
             Figure::Trajectory(c) => Chart::default_size(c),
             Figure::Bar(c) => Chart::default_size(c),
         }
-    }
-}
-
-/// The [`Chart`] methods as inherent methods, so callers need not import
-/// the trait.
-impl Figure {
-    /// The chart's title ([`Chart::title`]).
-    pub fn title(&self) -> &str {
-        Chart::title(self)
-    }
-
-    /// Checks the data without drawing anything ([`Chart::validate`]).
-    ///
-    /// # Errors
-    /// See [`Chart::validate`].
-    pub fn validate(&self) -> Result<()> {
-        Chart::validate(self)
-    }
-
-    /// Size used by [`Figure::save`] ([`Chart::default_size`]).
-    pub fn default_size(&self) -> Size {
-        Chart::default_size(self)
-    }
-
-    /// Renders to `path` in `format`, atomically ([`Chart::render`]).
-    ///
-    /// # Errors
-    /// See [`Chart::render`].
-    pub fn render(&self, path: impl AsRef<Path>, format: Format, size: Size) -> Result<()> {
-        Chart::render(self, path, format, size)
-    }
-
-    /// Renders to an SVG document in memory ([`Chart::render_svg_string`]).
-    ///
-    /// # Errors
-    /// See [`Chart::render`].
-    pub fn render_svg_string(&self, size: Size) -> Result<String> {
-        Chart::render_svg_string(self, size)
-    }
-
-    /// Writes `<stem>.png` and `<stem>.svg` at the default size
-    /// ([`Chart::save`]).
-    ///
-    /// # Errors
-    /// See [`Chart::render`].
-    pub fn save(&self, stem: impl AsRef<Path>) -> Result<RenderedFiles> {
-        Chart::save(self, stem)
-    }
-
-    /// Like [`Figure::save`] with an explicit size ([`Chart::save_sized`]).
-    ///
-    /// # Errors
-    /// See [`Chart::render`].
-    pub fn save_sized(&self, stem: impl AsRef<Path>, size: Size) -> Result<RenderedFiles> {
-        Chart::save_sized(self, stem, size)
     }
 }

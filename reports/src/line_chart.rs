@@ -1,8 +1,6 @@
 //! Line charts: curves over a shared x axis with optional confidence bands and
 //! a logarithmic y axis (ATE over time, parameter sweeps, training losses).
 
-use std::path::Path;
-
 use plotters::coord::Shift;
 use plotters::prelude::{DrawingArea, DrawingBackend};
 use plotters::style::RGBColor;
@@ -11,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use crate::axis::{self, linear_axis, log_axis, ticks_for, Margins, MeshText};
 use crate::chart::{Chart, Draw};
 use crate::check;
-use crate::data::{Band, Format, LegendPosition, RenderedFiles, Series, SeriesStyle, Size};
+use crate::data::{Band, LegendPosition, Series, SeriesStyle, Size};
 use crate::error::{DrawResult, Error, Result};
 use crate::frame::{Axis, Frame};
 use crate::legend::{self, Entry, Glyph};
@@ -279,50 +277,5 @@ impl Draw for LineChart {
         }
         marks.end(root)?;
         legend::draw(&theme, root, &layout, &entries)
-    }
-}
-
-/// The [`Chart`] rendering methods as inherent methods, so callers need not
-/// import the trait.
-impl LineChart {
-    /// Checks the data without drawing anything ([`Chart::validate`]).
-    ///
-    /// # Errors
-    /// See [`Chart::validate`].
-    pub fn validate(&self) -> Result<()> {
-        Chart::validate(self)
-    }
-
-    /// Renders to `path` in `format`, atomically ([`Chart::render`]).
-    ///
-    /// # Errors
-    /// See [`Chart::render`].
-    pub fn render(&self, path: impl AsRef<Path>, format: Format, size: Size) -> Result<()> {
-        Chart::render(self, path, format, size)
-    }
-
-    /// Renders to an SVG document in memory ([`Chart::render_svg_string`]).
-    ///
-    /// # Errors
-    /// See [`Chart::render`].
-    pub fn render_svg_string(&self, size: Size) -> Result<String> {
-        Chart::render_svg_string(self, size)
-    }
-
-    /// Writes `<stem>.png` and `<stem>.svg` at the default size; a trailing
-    /// `.png` / `.svg` on `stem` is replaced ([`Chart::save`]).
-    ///
-    /// # Errors
-    /// See [`Chart::render`].
-    pub fn save(&self, stem: impl AsRef<Path>) -> Result<RenderedFiles> {
-        Chart::save(self, stem)
-    }
-
-    /// Like `save` with an explicit size ([`Chart::save_sized`]).
-    ///
-    /// # Errors
-    /// See [`Chart::render`].
-    pub fn save_sized(&self, stem: impl AsRef<Path>, size: Size) -> Result<RenderedFiles> {
-        Chart::save_sized(self, stem, size)
     }
 }

@@ -2,6 +2,7 @@
 //! `report.md` (figures linked relatively) and a self-contained `index.html`
 //! (figures embedded as data URIs, inline CSS, no external resources).
 
+use crate::chart::Chart;
 use std::fmt::Write as _;
 use std::fs;
 use std::path::{Component, Path, PathBuf};

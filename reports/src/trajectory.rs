@@ -4,8 +4,6 @@
 //! pointwise series (see [`crate::SeriesStyle::Points`]) are drawn as points
 //! under the lines, and the ground truth last, in black, on top.
 
-use std::path::Path;
-
 use plotters::coord::Shift;
 use plotters::element::Text;
 use plotters::prelude::{DrawingArea, DrawingBackend};
@@ -15,7 +13,7 @@ use serde::{Deserialize, Serialize};
 use crate::axis::{self, linear_ticks, Margins, MeshText, Ticks};
 use crate::chart::{Chart, Draw};
 use crate::check;
-use crate::data::{Format, LegendPosition, RenderedFiles, Series, Size};
+use crate::data::{LegendPosition, Series, Size};
 use crate::error::{de, DrawResult, Error, Result};
 use crate::frame::{Axis, Frame};
 use crate::legend::{self, Entry, Glyph};
@@ -338,51 +336,6 @@ impl Draw for TrajectoryPlot {
                 .map_err(de)?;
         }
         Ok(())
-    }
-}
-
-/// The [`Chart`] rendering methods as inherent methods, so callers need not
-/// import the trait.
-impl TrajectoryPlot {
-    /// Checks the data without drawing anything ([`Chart::validate`]).
-    ///
-    /// # Errors
-    /// See [`Chart::validate`].
-    pub fn validate(&self) -> Result<()> {
-        Chart::validate(self)
-    }
-
-    /// Renders to `path` in `format`, atomically ([`Chart::render`]).
-    ///
-    /// # Errors
-    /// See [`Chart::render`].
-    pub fn render(&self, path: impl AsRef<Path>, format: Format, size: Size) -> Result<()> {
-        Chart::render(self, path, format, size)
-    }
-
-    /// Renders to an SVG document in memory ([`Chart::render_svg_string`]).
-    ///
-    /// # Errors
-    /// See [`Chart::render`].
-    pub fn render_svg_string(&self, size: Size) -> Result<String> {
-        Chart::render_svg_string(self, size)
-    }
-
-    /// Writes `<stem>.png` and `<stem>.svg` at the default size; a trailing
-    /// `.png` / `.svg` on `stem` is replaced ([`Chart::save`]).
-    ///
-    /// # Errors
-    /// See [`Chart::render`].
-    pub fn save(&self, stem: impl AsRef<Path>) -> Result<RenderedFiles> {
-        Chart::save(self, stem)
-    }
-
-    /// Like `save` with an explicit size ([`Chart::save_sized`]).
-    ///
-    /// # Errors
-    /// See [`Chart::render`].
-    pub fn save_sized(&self, stem: impl AsRef<Path>, size: Size) -> Result<RenderedFiles> {
-        Chart::save_sized(self, stem, size)
     }
 }
 

@@ -4,6 +4,7 @@
 use std::fs;
 use std::path::Path;
 
+use reports::Chart;
 use reports::{BarChart, BarGroup, Cell, Error, LineChart, Report, Section, Series, Size, Table};
 
 fn line() -> LineChart {

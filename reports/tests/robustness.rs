@@ -1,7 +1,7 @@
 //! Extreme but finite inputs must give a figure or an error, never a panic
 //! or a hang (plotters' tick search loops forever on infinite spans).
 
-use reports::{BarChart, BarGroup, Error, LineChart, Series, Size, TrajectoryPlot};
+use reports::{BarChart, BarGroup, Chart, Error, LineChart, Series, Size, TrajectoryPlot};
 
 const S: Size = Size::new(320, 240);
 

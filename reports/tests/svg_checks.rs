@@ -8,6 +8,7 @@
 //! looking at them.
 
 use reports::svg_check::{check_svg, Problem};
+use reports::Chart;
 use reports::{
     Band, BarChart, BarGroup, Figure, LineChart, Series, SeriesStyle, Size, TrajectoryPlot,
 };
