@@ -16,7 +16,7 @@
 //! them is only checked for overlapping text.
 //!
 //! ```
-//! use reports::{svg_check::check_svg, LineChart, Series, Size};
+//! use reports::{svg_check::check_svg, Chart, LineChart, Series, Size};
 //! # fn main() -> reports::Result<()> {
 //! let chart = LineChart::new("ATE", "time [s]", "ATE [m]")
 //!     .with_series(Series::new("PiDR", vec![0.0, 1.0], vec![0.0, 2.0]));
