@@ -4,16 +4,10 @@
 #[non_exhaustive]
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
-    /// A configuration value outside its allowed range.
-    #[error("invalid {field} = {value}: allowed {allowed}")]
-    InvalidParameter {
-        /// Dotted path of the field (e.g. `ekf-nhc.nhc_lateral_sigma_mps`).
-        field: String,
-        /// The value given.
-        value: String,
-        /// What is allowed.
-        allowed: String,
-    },
+    /// A configuration value outside its allowed range: the field (dotted path, e.g.
+    /// `ekf-nhc.nhc.lateral_sigma_mps`), the value and what is allowed.
+    #[error(transparent)]
+    InvalidParameter(#[from] nav::validate::InvalidParameter),
     /// A TOML section that does not parse or has unknown fields.
     #[error("config section [{section}]: {message}")]
     Toml {
@@ -146,3 +140,21 @@ impl Error {
 
 /// Result alias of the baselines crate.
 pub type Result<T> = std::result::Result<T, Error>;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nav::validate::{in_interval, Interval};
+
+    #[test]
+    fn invalid_parameter_reads_as_the_check_wrote_it_and_has_no_source() {
+        let e: Error = in_interval("ekf-nhc.zupt.window_s", 0.0, Interval::closed(0.01, 60.0))
+            .unwrap_err()
+            .into();
+        assert_eq!(
+            e.to_string(),
+            "invalid ekf-nhc.zupt.window_s = 0: allowed [0.01, 60]"
+        );
+        assert!(std::error::Error::source(&e).is_none());
+    }
+}

@@ -36,6 +36,7 @@
 //! Compare our TDE with the paper's only beside this note.
 
 use crate::error::{Error, Result};
+use nav::validate::InvalidParameter;
 use nav::{Nav, PoseSample, Vec3};
 
 /// Which position components enter the error norm and the path length.
@@ -215,11 +216,11 @@ pub fn metrics_from_errors(series: Vec<(f64, f64)>, path_length: f64) -> Result<
         });
     };
     if !(path_length.is_finite() && path_length > 0.0) {
-        return Err(Error::InvalidParameter {
-            field: "path_length".into(),
-            value: path_length.to_string(),
-            allowed: "a finite value > 0 (the truth must move)".into(),
-        });
+        return Err(Error::InvalidParameter(InvalidParameter::new(
+            "path_length",
+            path_length,
+            "a finite value > 0 (the truth must move)",
+        )));
     }
     let n = series.len() as f64;
     let mate = series.iter().map(|e| e.1).sum::<f64>() / n;

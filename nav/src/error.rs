@@ -38,16 +38,9 @@ pub enum Error {
         /// What is wrong, with the value.
         what: String,
     },
-    /// A parameter is outside its allowed range.
-    #[error("invalid {field} = {value}: {allowed}")]
-    InvalidParameter {
-        /// Field name.
-        field: String,
-        /// The value given.
-        value: String,
-        /// What is allowed.
-        allowed: String,
-    },
+    /// A parameter is outside its allowed range (see [`crate::validate`]).
+    #[error(transparent)]
+    InvalidParameter(#[from] crate::validate::InvalidParameter),
     /// A navigation method failed; the source carries the method's own error.
     #[error("{method}: {source}")]
     Method {

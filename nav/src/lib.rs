@@ -47,6 +47,7 @@ pub mod so3;
 pub mod state;
 pub mod strapdown;
 pub mod units;
+pub mod validate;
 
 pub use earth::{Geodetic, LocalFrame};
 pub use error::{Error, Result};

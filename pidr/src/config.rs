@@ -36,6 +36,7 @@
 //! ```
 
 use crate::error::{invalid, Error, Result};
+use nav::validate::{count_in, in_interval, Interval};
 use serde::{Deserialize, Serialize};
 
 /// The ablation rows of the paper's Table "Ablation and sensitivity analysis", as presets.
@@ -430,29 +431,6 @@ impl PidrSpec {
     }
 }
 
-fn check_range(field: &str, v: f64, lo: f64, hi: f64, lo_open: bool, hi_open: bool) -> Result<()> {
-    let above = if lo_open { v > lo } else { v >= lo };
-    let below = if hi_open { v < hi } else { v <= hi };
-    if v.is_finite() && above && below {
-        Ok(())
-    } else {
-        let allowed = format!(
-            "{}{lo}, {hi}{}",
-            if lo_open { "(" } else { "[" },
-            if hi_open { ")" } else { "]" }
-        );
-        Err(invalid(field, v, &allowed))
-    }
-}
-
-fn check_count(field: &str, v: usize, lo: usize, hi: usize) -> Result<()> {
-    if (lo..=hi).contains(&v) {
-        Ok(())
-    } else {
-        Err(invalid(field, v, &format!("integer in [{lo}, {hi}]")))
-    }
-}
-
 impl PidrConfig {
     /// The paper's configuration (variant `pidr`, every other field at its default).
     pub fn paper() -> Self {
@@ -479,12 +457,24 @@ impl PidrConfig {
     /// [`Error::InvalidConfig`] naming the first bad field.
     pub fn validate(&self) -> Result<()> {
         let n = &self.network;
-        check_count("network.hidden_layers", n.hidden_layers, 1, 16)?;
-        check_count("network.hidden_width", n.hidden_width, 1, 4096)?;
-        check_range("network.dropout", n.dropout, 0.0, 1.0, false, true)?;
+        count_in("network.hidden_layers", n.hidden_layers, 1, 16)?;
+        count_in("network.hidden_width", n.hidden_width, 1, 4096)?;
+        in_interval(
+            "network.dropout",
+            n.dropout,
+            Interval::closed_open(0.0, 1.0),
+        )?;
         let l = &self.loss;
-        check_range("loss.lambda_data", l.lambda_data, 0.0, 1e6, false, false)?;
-        check_range("loss.lambda_phys", l.lambda_phys, 0.0, 1e6, false, false)?;
+        in_interval(
+            "loss.lambda_data",
+            l.lambda_data,
+            Interval::closed(0.0, 1e6),
+        )?;
+        in_interval(
+            "loss.lambda_phys",
+            l.lambda_phys,
+            Interval::closed(0.0, 1e6),
+        )?;
         if l.lambda_data == 0.0 && l.lambda_phys == 0.0 {
             return Err(invalid(
                 "loss.lambda_phys",
@@ -492,9 +482,9 @@ impl PidrConfig {
                 "> 0 when loss.lambda_data is 0 (some loss must remain)",
             ));
         }
-        check_range("loss.w_p", l.w_p, 0.0, 1e6, false, false)?;
-        check_range("loss.w_v", l.w_v, 0.0, 1e6, false, false)?;
-        check_range("loss.w_eta", l.w_eta, 0.0, 1e6, false, false)?;
+        in_interval("loss.w_p", l.w_p, Interval::closed(0.0, 1e6))?;
+        in_interval("loss.w_v", l.w_v, Interval::closed(0.0, 1e6))?;
+        in_interval("loss.w_eta", l.w_eta, Interval::closed(0.0, 1e6))?;
         if l.lambda_data > 0.0 && l.w_p + l.w_v + l.w_eta == 0.0 {
             return Err(invalid(
                 "loss.w_eta",
@@ -503,7 +493,7 @@ impl PidrConfig {
             ));
         }
         if l.lambda_phys > 0.0 {
-            check_count(
+            count_in(
                 "loss.collocation_points",
                 l.collocation_points,
                 1,
@@ -516,68 +506,58 @@ impl PidrConfig {
                 "0 when loss.lambda_phys is 0",
             ));
         }
-        check_range("loss.gravity_m_per_s2", l.gravity, 9.7, 9.9, false, false)?;
+        in_interval(
+            "loss.gravity_m_per_s2",
+            l.gravity,
+            Interval::closed(9.7, 9.9),
+        )?;
         let o = &self.optimizer;
-        check_range(
+        in_interval(
             "optimizer.learning_rate",
             o.learning_rate,
-            0.0,
-            1.0,
-            true,
-            false,
+            Interval::open_closed(0.0, 1.0),
         )?;
-        check_range(
+        in_interval(
             "optimizer.weight_decay",
             o.weight_decay,
-            0.0,
-            1.0,
-            false,
-            true,
+            Interval::closed_open(0.0, 1.0),
         )?;
-        check_range("optimizer.beta1", o.beta1, 0.0, 1.0, false, true)?;
-        check_range("optimizer.beta2", o.beta2, 0.0, 1.0, false, true)?;
-        check_range("optimizer.epsilon", o.epsilon, 0.0, 1.0, true, false)?;
-        check_range(
+        in_interval("optimizer.beta1", o.beta1, Interval::closed_open(0.0, 1.0))?;
+        in_interval("optimizer.beta2", o.beta2, Interval::closed_open(0.0, 1.0))?;
+        in_interval(
+            "optimizer.epsilon",
+            o.epsilon,
+            Interval::open_closed(0.0, 1.0),
+        )?;
+        in_interval(
             "optimizer.grad_clip_norm",
             o.grad_clip_norm,
-            0.0,
-            1e9,
-            true,
-            false,
+            Interval::open_closed(0.0, 1e9),
         )?;
-        check_range("optimizer.lr_factor", o.lr_factor, 0.0, 1.0, true, true)?;
-        check_count(
+        in_interval("optimizer.lr_factor", o.lr_factor, Interval::open(0.0, 1.0))?;
+        count_in(
             "optimizer.lr_patience_epochs",
             o.lr_patience_epochs,
             0,
             1_000_000,
         )?;
-        check_range(
+        in_interval(
             "optimizer.lr_threshold",
             o.lr_threshold,
-            0.0,
-            1.0,
-            false,
-            true,
+            Interval::closed_open(0.0, 1.0),
         )?;
-        check_range(
+        in_interval(
             "optimizer.min_learning_rate",
             o.min_learning_rate,
-            0.0,
-            o.learning_rate,
-            false,
-            false,
+            Interval::closed(0.0, o.learning_rate),
         )?;
         let t = &self.training;
-        check_count("training.batch_size", t.batch_size, 1, 1_000_000)?;
-        check_count("training.max_epochs", t.max_epochs, 1, 100_000_000)?;
-        check_range(
+        count_in("training.batch_size", t.batch_size, 1, 1_000_000)?;
+        count_in("training.max_epochs", t.max_epochs, 1, 100_000_000)?;
+        in_interval(
             "training.loss_epsilon",
             t.loss_epsilon,
-            0.0,
-            1e9,
-            false,
-            false,
+            Interval::closed(0.0, 1e9),
         )?;
         Ok(())
     }

@@ -1,21 +1,16 @@
 //! Error type of the pidr crate.
 
+use nav::validate::InvalidParameter;
 use std::path::PathBuf;
 
 /// Errors raised while configuring, training, running or (de)serialising a network.
 #[non_exhaustive]
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
-    /// A configuration field is outside its allowed range.
-    #[error("invalid config field `{field}` = {value}: allowed {allowed}")]
-    InvalidConfig {
-        /// Dotted field name as in the TOML file (`optimizer.learning_rate`).
-        field: String,
-        /// The value given.
-        value: String,
-        /// What is allowed.
-        allowed: String,
-    },
+    /// A configuration field is outside its allowed range: the field (dotted name as in the
+    /// TOML file, `optimizer.learning_rate`), the value and what is allowed.
+    #[error("invalid config field `{}` = {}: allowed {}", .0.field, .0.value, .0.allowed)]
+    InvalidConfig(InvalidParameter),
     /// The TOML text could not be parsed into a configuration.
     #[error("cannot parse PiDR config: {message}")]
     ConfigParse {
@@ -107,11 +102,35 @@ impl<T> CandleContext<T> for candle_core::Result<T> {
     }
 }
 
+/// A failed [`nav::validate`] check is a bad configuration field. (Written out rather than
+/// `#[from]`, which would also make the parameter error this one's `source` and repeat its
+/// message in error chains.)
+impl From<InvalidParameter> for Error {
+    fn from(e: InvalidParameter) -> Self {
+        Error::InvalidConfig(e)
+    }
+}
+
 /// Shorthand for an [`Error::InvalidConfig`].
 pub(crate) fn invalid(field: &str, value: impl std::fmt::Display, allowed: &str) -> Error {
-    Error::InvalidConfig {
-        field: field.to_string(),
-        value: value.to_string(),
-        allowed: allowed.to_string(),
+    Error::InvalidConfig(InvalidParameter::new(field, value, allowed))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn invalid_config_names_the_field_and_has_no_source() {
+        let e = invalid("network.dropout", 1.5, "[0, 1)");
+        assert_eq!(
+            e.to_string(),
+            "invalid config field `network.dropout` = 1.5: allowed [0, 1)"
+        );
+        assert!(std::error::Error::source(&e).is_none());
+        let from_check: Error = nav::validate::positive("loss.w_p", -1.0)
+            .unwrap_err()
+            .into();
+        assert!(matches!(from_check, Error::InvalidConfig(p) if p.field == "loss.w_p"));
     }
 }

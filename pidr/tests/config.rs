@@ -4,11 +4,7 @@ use pidr::{Error, PidrConfig, Variant};
 
 fn field_error(text: &str) -> (String, String, String) {
     match PidrConfig::from_toml_str(text) {
-        Err(Error::InvalidConfig {
-            field,
-            value,
-            allowed,
-        }) => (field, value, allowed),
+        Err(Error::InvalidConfig(p)) => (p.field, p.value, p.allowed),
         other => panic!("expected InvalidConfig for {text:?}, got {other:?}"),
     }
 }
@@ -79,7 +75,7 @@ fn edited_config_is_rechecked_by_the_trainer() {
     c.optimizer.grad_clip_norm = -1.0;
     assert!(matches!(
         c.validate(),
-        Err(Error::InvalidConfig { field, .. }) if field == "optimizer.grad_clip_norm"
+        Err(Error::InvalidConfig(p)) if p.field == "optimizer.grad_clip_norm"
     ));
 }
 

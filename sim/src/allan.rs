@@ -35,7 +35,8 @@ pub use fit::{
     fit_gauss_markov, fit_standard, Estimate, GaussMarkovFit, StandardFit, SIGNIFICANCE,
 };
 
-use crate::{Error, Result};
+use crate::validate::invalid;
+use crate::Result;
 use statrs::distribution::{ChiSquared, ContinuousCDF};
 
 /// The Allan-deviation floor of flicker noise of coefficient B, in units of B: sqrt(2 ln 2 / pi).
@@ -75,14 +76,6 @@ pub struct AllanPoint {
     pub noise: NoiseType,
 }
 
-fn invalid(field: &str, value: impl std::fmt::Display, allowed: &str) -> Error {
-    Error::InvalidParameter {
-        field: field.to_string(),
-        value: value.to_string(),
-        allowed: allowed.to_string(),
-    }
-}
-
 pub(crate) fn check_confidence(confidence: f64) -> Result<()> {
     if confidence > 0.0 && confidence < 1.0 {
         Ok(())
@@ -114,8 +107,8 @@ pub fn log_spaced_cluster_sizes(n: usize, per_decade: usize) -> Vec<usize> {
 /// given cluster sizes, with `confidence` (e.g. 0.95) intervals.
 ///
 /// # Errors
-/// [`Error::InvalidParameter`] when `dt` is not finite and > 0, `confidence` is not in (0, 1),
-/// a sample is not finite, or a cluster size is 0 or larger than n / 2.
+/// [`crate::Error::InvalidParameter`] when `dt` is not finite and > 0, `confidence` is not in
+/// (0, 1), a sample is not finite, or a cluster size is 0 or larger than n / 2.
 pub fn overlapping_adev(
     rate: &[f64],
     dt: f64,
@@ -216,7 +209,7 @@ pub fn allan_deviation(
 /// triad): the Allan variances are averaged and the edf added, point by point.
 ///
 /// # Errors
-/// [`Error::InvalidParameter`] when fewer than one curve is given, the curves have different
+/// [`crate::Error::InvalidParameter`] when fewer than one curve is given, the curves have different
 /// cluster sizes, or `confidence` is not in (0, 1).
 pub fn pool(curves: &[Vec<AllanPoint>], confidence: f64) -> Result<Vec<AllanPoint>> {
     check_confidence(confidence)?;

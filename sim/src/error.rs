@@ -6,16 +6,10 @@ use std::path::PathBuf;
 #[non_exhaustive]
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
-    /// A configuration value outside its allowed range.
-    #[error("invalid {field} = {value}: allowed {allowed}")]
-    InvalidParameter {
-        /// Dotted path of the field (e.g. `imu.accel.noise_density_ug_per_sqrt_hz`).
-        field: String,
-        /// The value given.
-        value: String,
-        /// What is allowed.
-        allowed: String,
-    },
+    /// A configuration value outside its allowed range: the field (dotted path, e.g.
+    /// `imu.accel.noise_density_ug_per_sqrt_hz`), the value and what is allowed.
+    #[error(transparent)]
+    InvalidParameter(#[from] nav::validate::InvalidParameter),
     /// A TOML file that does not parse or has unknown fields.
     #[error("{path}: {message}")]
     Toml {
@@ -86,3 +80,20 @@ pub enum Error {
 
 /// Result alias of the simulator.
 pub type Result<T> = std::result::Result<T, Error>;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn invalid_parameter_reads_as_the_check_wrote_it_and_has_no_source() {
+        let e: Error = nav::validate::in_range("imu.x", 2.0, 0.0, 1.0)
+            .unwrap_err()
+            .into();
+        assert_eq!(
+            e.to_string(),
+            "invalid imu.x = 2: allowed a value in [0, 1]"
+        );
+        assert!(std::error::Error::source(&e).is_none());
+    }
+}

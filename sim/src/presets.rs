@@ -13,6 +13,7 @@
 //! `note`). [`load`] takes a built-in name or the path of a user file of the same schema.
 
 use crate::errors::{ImuErrorModel, ImuErrorSpec};
+use crate::validate::invalid;
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -130,20 +131,16 @@ pub fn parse(text: &str, label: &str) -> Result<Preset> {
     let table: toml::Table = toml::from_str(text).map_err(|e| toml_error(label, e))?;
     let preset: Preset = toml::from_str(text).map_err(|e| toml_error(label, e))?;
     if !(preset.rate_hz.is_finite() && preset.rate_hz > 0.0) {
-        return Err(Error::InvalidParameter {
-            field: "rate_hz".into(),
-            value: preset.rate_hz.to_string(),
-            allowed: "finite and > 0 Hz".into(),
-        });
+        return Err(invalid("rate_hz", preset.rate_hz, "finite and > 0 Hz"));
     }
     preset.model()?;
     for (i, s) in preset.sources.iter().enumerate() {
         if lookup(&table, &s.field).is_none() {
-            return Err(Error::InvalidParameter {
-                field: format!("sources[{i}].field"),
-                value: s.field.clone(),
-                allowed: "the dotted path of a field set in this file".into(),
-            });
+            return Err(invalid(
+                &format!("sources[{i}].field"),
+                &s.field,
+                "the dotted path of a field set in this file",
+            ));
         }
     }
     check_plausibility(&preset)?;

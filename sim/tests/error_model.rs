@@ -385,7 +385,7 @@ fn increment_quantization_carries_the_residual() {
 
 fn invalid_field(e: &Error) -> (String, String) {
     match e {
-        Error::InvalidParameter { field, allowed, .. } => (field.clone(), allowed.clone()),
+        Error::InvalidParameter(p) => (p.field.clone(), p.allowed.clone()),
         other => panic!("expected InvalidParameter, got {other}"),
     }
 }

@@ -22,11 +22,8 @@ fn parse(text: &str) -> sim::Result<Scenario> {
 
 fn expect_invalid(text: &str, field: &str, allowed: &str) {
     match parse(text) {
-        Err(Error::InvalidParameter {
-            field: f,
-            allowed: a,
-            ..
-        }) => {
+        Err(Error::InvalidParameter(p)) => {
+            let (f, a) = (p.field, p.allowed);
             assert_eq!(f, field);
             assert!(
                 a.contains(allowed),

@@ -5,25 +5,26 @@
 use super::DriftInputs;
 use crate::error::{Error, Result};
 use nalgebra::SMatrix;
+use nav::validate::{self, InvalidParameter};
 
 /// At least two path samples and two output points, and strictly increasing times.
 pub(super) fn check_path(times: &[f64], points: usize) -> Result<()> {
     if times.len() < 2 || points < 2 {
-        return Err(Error::InvalidParameter {
-            field: "drift.path".into(),
-            value: format!("{} samples, {points} points", times.len()),
-            allowed: "at least two samples and two points".into(),
-        });
+        return Err(Error::InvalidParameter(InvalidParameter::new(
+            "drift.path",
+            format!("{} samples, {points} points", times.len()),
+            "at least two samples and two points",
+        )));
     }
     if let Some(i) = times
         .windows(2)
         .position(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
     {
-        return Err(Error::InvalidParameter {
-            field: "drift.path.t".into(),
-            value: format!("sample {}: t = {} after {}", i + 1, times[i + 1], times[i]),
-            allowed: "strictly increasing times".into(),
-        });
+        return Err(Error::InvalidParameter(InvalidParameter::new(
+            "drift.path.t",
+            format!("sample {}: t = {} after {}", i + 1, times[i + 1], times[i]),
+            "strictly increasing times",
+        )));
     }
     Ok(())
 }
@@ -42,7 +43,7 @@ pub(super) fn check_inputs(inputs: &DriftInputs) -> Result<()> {
         ),
         ("drift.gravity", inputs.gravity.abs()),
     ] {
-        crate::check::non_negative(name, v)?;
+        validate::non_negative(name, v)?;
     }
     Ok(())
 }

@@ -37,6 +37,7 @@ pub use path::{planar_path_reference, PlanarPathSample};
 pub use spatial::{spatial_path_reference, SpatialPathSample};
 
 use crate::error::{Error, Result};
+use nav::validate::{self, InvalidParameter};
 
 /// IMU error magnitudes and initial errors, in SI units (plain numbers: no simulator types).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -125,13 +126,13 @@ impl DriftReference {
         duration: f64,
         points: usize,
     ) -> Result<Self> {
-        crate::check::positive("drift.duration_s", duration)?;
+        validate::positive("drift.duration_s", duration)?;
         if points < 2 {
-            return Err(Error::InvalidParameter {
-                field: "drift.points".into(),
-                value: points.to_string(),
-                allowed: ">= 2".into(),
-            });
+            return Err(Error::InvalidParameter(InvalidParameter::new(
+                "drift.points",
+                points,
+                ">= 2",
+            )));
         }
         let fields = [
             ("drift.accel_noise_density", inputs.accel_noise_density),
@@ -148,7 +149,7 @@ impl DriftReference {
         ];
         for (name, v) in fields {
             // biases and errors are magnitudes here; the sign does not change the growth
-            crate::check::non_negative(name, v.abs())?;
+            validate::non_negative(name, v.abs())?;
         }
         let g = inputs.gravity;
         let spatial_axes = |planar: usize, spatial: usize| match model {

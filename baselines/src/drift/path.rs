@@ -29,6 +29,7 @@ use super::covariance::{check_inputs, check_path, propagate, Sampler};
 use super::DriftInputs;
 use crate::error::{Error, Result};
 use nalgebra::{SMatrix, SVector};
+use nav::validate::InvalidParameter;
 
 type Matrix8 = SMatrix<f64, 8, 8>;
 
@@ -62,11 +63,11 @@ pub fn planar_path_reference(
         .iter()
         .position(|s| !(s.yaw.is_finite() && s.f_b.iter().all(|x| x.is_finite())))
     {
-        return Err(Error::InvalidParameter {
-            field: "drift.path".into(),
-            value: format!("sample {i}: yaw {}, f_b {:?}", path[i].yaw, path[i].f_b),
-            allowed: "a finite heading and specific force".into(),
-        });
+        return Err(Error::InvalidParameter(InvalidParameter::new(
+            "drift.path",
+            format!("sample {i}: yaw {}, f_b {:?}", path[i].yaw, path[i].f_b),
+            "a finite heading and specific force",
+        )));
     }
     let mut p = Matrix8::zeros();
     let dv0 = inputs.initial_velocity_error * inputs.initial_velocity_error;

@@ -23,6 +23,7 @@ use crate::ekf::{ErrorMatrix, Nominal, ATT, BA, BG, POS, VEL};
 use crate::error::{Error, Result};
 use crate::ins::MechanizationKind;
 use nalgebra::Vector3;
+use nav::validate::InvalidParameter;
 use nav::{Geodetic, PoseSample};
 
 /// Target length of one propagation interval \[s\] (the path is thinned to about this).
@@ -58,11 +59,11 @@ pub fn spatial_path_reference(
     if let Some(i) = path.iter().position(|s| {
         !(s.pose.t.is_finite() && s.pose.v_n.is_finite() && s.f_b.iter().all(|x| x.is_finite()))
     }) {
-        return Err(Error::InvalidParameter {
-            field: "drift.path".into(),
-            value: format!("sample {i} is not finite"),
-            allowed: "finite times, velocities and specific forces".into(),
-        });
+        return Err(Error::InvalidParameter(InvalidParameter::new(
+            "drift.path",
+            format!("sample {i} is not finite"),
+            "finite times, velocities and specific forces",
+        )));
     }
     let t0 = path[0].pose.t;
     let span = path[path.len() - 1].pose.t - t0;

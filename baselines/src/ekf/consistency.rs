@@ -7,6 +7,7 @@
 
 use crate::error::{Error, Result};
 use nalgebra::{SMatrix, SVector};
+use nav::validate::{self, Interval, InvalidParameter};
 use statrs::distribution::{ChiSquared, ContinuousCDF};
 
 /// The quadratic form e^T C^-1 e through a Cholesky factor of C.
@@ -47,13 +48,9 @@ pub fn nis<const D: usize>(y: &SVector<f64, D>, s: &SMatrix<f64, D, D>, t: f64) 
 /// # Errors
 /// [`Error::InvalidParameter`] for dof <= 0 or p outside (0, 1).
 pub fn chi_square_quantile(dof: f64, p: f64) -> Result<f64> {
-    crate::check::in_open_range("chi_square.probability", p, 0.0, 1.0)?;
-    let d = ChiSquared::new(crate::check::positive("chi_square.dof", dof)?).map_err(|e| {
-        Error::InvalidParameter {
-            field: "chi_square.dof".into(),
-            value: dof.to_string(),
-            allowed: e.to_string(),
-        }
+    validate::in_interval("chi_square.probability", p, Interval::open(0.0, 1.0))?;
+    let d = ChiSquared::new(validate::positive("chi_square.dof", dof)?).map_err(|e| {
+        Error::InvalidParameter(InvalidParameter::new("chi_square.dof", dof, e.to_string()))
     })?;
     Ok(d.inverse_cdf(p))
 }

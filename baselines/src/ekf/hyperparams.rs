@@ -56,6 +56,7 @@ use crate::ins::hyperparams::validate_origin;
 use crate::ins::MechanizationKind;
 use crate::stationary::StationarityThresholds;
 use nav::units::{DEG, DEG_PER_H, DEG_PER_S_PER_SQRT_HZ, MICRO_G_PER_SQRT_HZ, MILLI_G};
+use nav::validate::{self, Interval};
 use nav::Geodetic;
 use serde::{Deserialize, Serialize};
 
@@ -206,28 +207,28 @@ impl FilterSpec {
         let f = |n: &str| format!("{prefix}.{n}");
         let n = &self.noise;
         let i = &self.initial;
-        let tau = check::positive(
+        let tau = validate::positive(
             &f("noise.bias_correlation_time_s"),
             n.bias_correlation_time_s,
         )?;
-        let ba_inst = check::non_negative(
+        let ba_inst = validate::non_negative(
             &f("noise.accel_bias_instability_mg"),
             n.accel_bias_instability_mg,
         )? * MILLI_G;
-        let bg_inst = check::non_negative(
+        let bg_inst = validate::non_negative(
             &f("noise.gyro_bias_instability_deg_per_h"),
             n.gyro_bias_instability_deg_per_h,
         )? * DEG_PER_H;
         let ba_gm = ba_inst / GM_ALLAN_PEAK;
         let bg_gm = bg_inst / GM_ALLAN_PEAK;
         let turn_on_a =
-            check::non_negative(&f("initial.accel_bias_mg"), i.accel_bias_mg)? * MILLI_G;
+            validate::non_negative(&f("initial.accel_bias_mg"), i.accel_bias_mg)? * MILLI_G;
         let turn_on_g =
-            check::non_negative(&f("initial.gyro_bias_deg_per_h"), i.gyro_bias_deg_per_h)?
+            validate::non_negative(&f("initial.gyro_bias_deg_per_h"), i.gyro_bias_deg_per_h)?
                 * DEG_PER_H;
         Ok(FilterParams {
             mechanization: self.mechanization,
-            discretisation_order: check::one_of(
+            discretisation_order: validate::one_of(
                 &f("discretisation_order"),
                 self.discretisation_order,
                 &[1, 2],
@@ -238,21 +239,21 @@ impl FilterSpec {
                 self.origin_lon_deg,
                 self.origin_height_m,
             )?,
-            accel_noise_density: check::positive(
+            accel_noise_density: validate::positive(
                 &f("noise.accel_noise_density_ug_per_sqrt_hz"),
                 n.accel_noise_density_ug_per_sqrt_hz,
             )? * MICRO_G_PER_SQRT_HZ,
-            gyro_noise_density: check::positive(
+            gyro_noise_density: validate::positive(
                 &f("noise.gyro_noise_density_deg_per_s_per_sqrt_hz"),
                 n.gyro_noise_density_deg_per_s_per_sqrt_hz,
             )? * DEG_PER_S_PER_SQRT_HZ,
             accel_bias_psd: 2.0 * ba_gm * ba_gm / tau,
             gyro_bias_psd: 2.0 * bg_gm * bg_gm / tau,
             initial_sigma: InitialSigma {
-                position: check::positive(&f("initial.position_m"), i.position_m)?,
-                velocity: check::positive(&f("initial.velocity_mps"), i.velocity_mps)?,
-                tilt: check::positive(&f("initial.roll_pitch_deg"), i.roll_pitch_deg)? * DEG,
-                yaw: check::positive(&f("initial.yaw_deg"), i.yaw_deg)? * DEG,
+                position: validate::positive(&f("initial.position_m"), i.position_m)?,
+                velocity: validate::positive(&f("initial.velocity_mps"), i.velocity_mps)?,
+                tilt: validate::positive(&f("initial.roll_pitch_deg"), i.roll_pitch_deg)? * DEG,
+                yaw: validate::positive(&f("initial.yaw_deg"), i.yaw_deg)? * DEG,
                 accel_bias: (turn_on_a * turn_on_a + ba_gm * ba_gm).sqrt().max(1e-12),
                 gyro_bias: (turn_on_g * turn_on_g + bg_gm * bg_gm).sqrt().max(1e-15),
             },
@@ -441,53 +442,61 @@ impl EkfNhcSpec {
         let n = &self.nhc;
         let z = &self.zupt;
         let nhc = NhcParams {
-            lateral_sigma: check::positive("ekf-nhc.nhc.lateral_sigma_mps", n.lateral_sigma_mps)?,
-            vertical_sigma: check::positive(
+            lateral_sigma: validate::positive(
+                "ekf-nhc.nhc.lateral_sigma_mps",
+                n.lateral_sigma_mps,
+            )?,
+            vertical_sigma: validate::positive(
                 "ekf-nhc.nhc.vertical_sigma_mps",
                 n.vertical_sigma_mps,
             )?,
-            interval: check::in_range("ekf-nhc.nhc.interval_s", n.interval_s, 0.0, 60.0)?,
+            interval: validate::in_interval(
+                "ekf-nhc.nhc.interval_s",
+                n.interval_s,
+                Interval::closed(0.0, 60.0),
+            )?,
         };
         let zupt = ZuptParams {
-            sigma: check::positive("ekf-nhc.zupt.sigma_mps", z.sigma_mps)?,
-            window: check::in_range("ekf-nhc.zupt.window_s", z.window_s, 0.01, 60.0)?,
+            sigma: validate::positive("ekf-nhc.zupt.sigma_mps", z.sigma_mps)?,
+            window: validate::in_interval(
+                "ekf-nhc.zupt.window_s",
+                z.window_s,
+                Interval::closed(0.01, 60.0),
+            )?,
             spread: StationarityThresholds {
-                max_accel_std: check::positive(
+                max_accel_std: validate::positive(
                     "ekf-nhc.zupt.max_accel_std_mps2",
                     z.max_accel_std_mps2,
                 )?,
-                max_gyro_std: check::positive(
+                max_gyro_std: validate::positive(
                     "ekf-nhc.zupt.max_gyro_std_rad_per_s",
                     z.max_gyro_std_rad_per_s,
                 )?,
             },
-            start_probability: check::in_open_range(
+            start_probability: validate::in_interval(
                 "ekf-nhc.zupt.start_probability",
                 z.start_probability,
-                0.0,
-                1.0,
+                Interval::open(0.0, 1.0),
             )?,
-            max_rate_residual: check::positive(
+            max_rate_residual: validate::positive(
                 "ekf-nhc.zupt.max_rate_residual_rad_per_s",
                 z.max_rate_residual_rad_per_s,
             )?,
-            onset_window: check::in_range(
+            onset_window: validate::in_interval(
                 "ekf-nhc.zupt.onset_window_s",
                 z.onset_window_s,
-                0.01,
-                60.0,
+                Interval::closed(0.01, 60.0),
             )?,
-            onset_accel: check::positive("ekf-nhc.zupt.onset_accel_mps2", z.onset_accel_mps2)?,
-            onset_rate: check::positive(
+            onset_accel: validate::positive("ekf-nhc.zupt.onset_accel_mps2", z.onset_accel_mps2)?,
+            onset_rate: validate::positive(
                 "ekf-nhc.zupt.onset_rate_rad_per_s",
                 z.onset_rate_rad_per_s,
             )?,
             gate_probability: {
-                let p = check::in_range(
+                let p = validate::in_interval(
                     "ekf-nhc.zupt.gate_probability",
                     z.gate_probability,
-                    0.5,
-                    1.0,
+                    Interval::closed(0.5, 1.0),
                 )?;
                 (p < 1.0).then_some(p)
             },

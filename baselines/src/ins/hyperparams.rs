@@ -19,6 +19,7 @@ use crate::check;
 use crate::error::Result;
 use crate::stationary::StationarityThresholds;
 use nav::units::DEG;
+use nav::validate::{self, Interval};
 use nav::Geodetic;
 use serde::{Deserialize, Serialize};
 
@@ -85,12 +86,12 @@ impl CalibrationSpec {
     /// [`crate::Error::InvalidParameter`] naming `prefix.field`.
     pub fn validate(&self, prefix: &str) -> Result<Option<CalibrationParams>> {
         let f = |name: &str| format!("{prefix}.{name}");
-        let window = check::non_negative(&f("window_s"), self.window_s)?;
-        let max_accel_std = check::positive(&f("max_accel_std_mps2"), self.max_accel_std_mps2)?;
+        let window = validate::non_negative(&f("window_s"), self.window_s)?;
+        let max_accel_std = validate::positive(&f("max_accel_std_mps2"), self.max_accel_std_mps2)?;
         let max_gyro_std =
-            check::positive(&f("max_gyro_std_rad_per_s"), self.max_gyro_std_rad_per_s)?;
+            validate::positive(&f("max_gyro_std_rad_per_s"), self.max_gyro_std_rad_per_s)?;
         let max_initial_speed =
-            check::non_negative(&f("max_initial_speed_mps"), self.max_initial_speed_mps)?;
+            validate::non_negative(&f("max_initial_speed_mps"), self.max_initial_speed_mps)?;
         if window == 0.0 {
             return Ok(None);
         }
@@ -207,9 +208,21 @@ pub(crate) fn validate_origin(
     lon_deg: f64,
     h: f64,
 ) -> Result<Geodetic> {
-    let lat = check::in_range(&format!("{prefix}.origin_lat_deg"), lat_deg, -89.0, 89.0)?;
-    let lon = check::in_range(&format!("{prefix}.origin_lon_deg"), lon_deg, -180.0, 180.0)?;
-    let height = check::in_range(&format!("{prefix}.origin_height_m"), h, -11_000.0, 50_000.0)?;
+    let lat = validate::in_interval(
+        &format!("{prefix}.origin_lat_deg"),
+        lat_deg,
+        Interval::closed(-89.0, 89.0),
+    )?;
+    let lon = validate::in_interval(
+        &format!("{prefix}.origin_lon_deg"),
+        lon_deg,
+        Interval::closed(-180.0, 180.0),
+    )?;
+    let height = validate::in_interval(
+        &format!("{prefix}.origin_height_m"),
+        h,
+        Interval::closed(-11_000.0, 50_000.0),
+    )?;
     Ok(Geodetic::new(lat * DEG, lon * DEG, height))
 }
 

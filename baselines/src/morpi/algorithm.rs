@@ -14,8 +14,8 @@
 use super::heading::{integrate_attitude, yaw_series, SegmentHeading};
 use super::hyperparams::MorpiParams;
 use super::peaks::find_peaks;
-use crate::check;
 use crate::error::{Error, Result};
+use nav::validate;
 use nav::{ImuSample, Navigator, PoseSample, Trajectory, Vec3};
 
 /// One peak-to-peak segment of the signal, before the gain is applied.
@@ -57,7 +57,7 @@ pub fn sample_rate(imu: &[ImuSample]) -> Result<f64> {
     let mut dt: Vec<f64> = imu.windows(2).map(|w| w[1].t - w[0].t).collect();
     let mid = dt.len() / 2;
     let (_, median, _) = dt.select_nth_unstable_by(mid, f64::total_cmp);
-    check::positive("IMU sample interval [s]", *median).map(|d| 1.0 / d)
+    Ok(1.0 / validate::positive("IMU sample interval [s]", *median)?)
 }
 
 /// A peak must stand out from the signal by this many white-noise sigmas. White noise alone
@@ -151,7 +151,7 @@ impl Morpi {
     /// # Errors
     /// [`Error::InvalidParameter`] for a gain that is not finite and positive.
     pub fn new(params: MorpiParams, gain: f64) -> Result<Self> {
-        let gain = check::positive(&format!("{}.gain", params.variant.name()), gain)?;
+        let gain = validate::positive(&format!("{}.gain", params.variant.name()), gain)?;
         Ok(Self {
             params,
             gain,

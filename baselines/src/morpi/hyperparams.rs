@@ -28,6 +28,7 @@ use super::peaks::PeakCriteria;
 use crate::check;
 use crate::error::{Error, Result};
 use nav::units::DEG;
+use nav::validate::{self, Interval, InvalidParameter};
 use serde::{Deserialize, Serialize};
 
 /// Which signal MoRPI segments.
@@ -207,11 +208,12 @@ impl MorpiParams {
     /// # Errors
     /// [`Error::InvalidParameter`] when no gain is configured.
     pub fn require_gain(&self) -> Result<f64> {
-        self.gain.ok_or_else(|| Error::InvalidParameter {
-            field: format!("{}.gain", self.variant.name()),
-            value: "absent".into(),
-            allowed: "a finite value > 0, or a gain from MorpiCalibration::fit on training runs"
-                .into(),
+        self.gain.ok_or_else(|| {
+            Error::InvalidParameter(InvalidParameter::new(
+                format!("{}.gain", self.variant.name()),
+                "absent",
+                "a finite value > 0, or a gain from MorpiCalibration::fit on training runs",
+            ))
         })
     }
 }
@@ -229,25 +231,35 @@ fn validate_common(
 ) -> Result<MorpiParams> {
     let p = variant.name();
     let f = |n: &str| format!("{p}.{n}");
-    let min_peak_spacing = check::in_range(&f("min_peak_spacing_s"), spacing, 0.0, 60.0)?;
-    let min_prominence = check::non_negative(&f(prominence.0), prominence.1)?;
+    let min_peak_spacing = validate::in_interval(
+        &f("min_peak_spacing_s"),
+        spacing,
+        Interval::closed(0.0, 60.0),
+    )?;
+    let min_prominence = validate::non_negative(&f(prominence.0), prominence.1)?;
     let min_width = width
-        .map(|w| check::in_range(&f("min_width_s"), w, 0.0, 60.0))
+        .map(|w| validate::in_interval(&f("min_width_s"), w, Interval::closed(0.0, 60.0)))
         .transpose()?;
     if let Some(h) = height {
         if !h.is_finite() {
-            return Err(Error::InvalidParameter {
-                field: f(match variant {
+            return Err(Error::InvalidParameter(InvalidParameter::new(
+                f(match variant {
                     MorpiVariant::Accel => "min_height_mps2",
                     MorpiVariant::Gyro => "min_height_rad_per_s",
                 }),
-                value: h.to_string(),
-                allowed: "a finite value".into(),
-            });
+                h,
+                "a finite value",
+            )));
         }
     }
-    let turn = check::in_open_range(&f("turn_threshold_deg"), turn_deg, 0.0, 180.0)? * DEG;
-    let gain = gain.map(|g| check::positive(&f("gain"), g)).transpose()?;
+    let turn = validate::in_interval(
+        &f("turn_threshold_deg"),
+        turn_deg,
+        Interval::open(0.0, 180.0),
+    )? * DEG;
+    let gain = gain
+        .map(|g| validate::positive(&f("gain"), g))
+        .transpose()?;
     Ok(MorpiParams {
         variant,
         min_peak_spacing,

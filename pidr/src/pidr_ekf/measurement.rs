@@ -15,6 +15,7 @@ use baselines::ekf::{
     ErrorMatrix, ErrorStateEkf, ErrorVector, Measurement, MeasurementModel, Nominal,
     PvaMeasurement, UpdateOutcome,
 };
+use nav::validate::InvalidParameter;
 use nav::PoseSample;
 
 /// A PiDR fix of dimension `M` (3, 6 or 9): the full measurement and the rows of z it keeps.
@@ -92,10 +93,10 @@ pub fn update_with_fix(
     };
     match outcome {
         Some(o) => Ok((o?, rows.len())),
-        None => Err(baselines::Error::InvalidParameter {
-            field: "pidr-ekf.use_position/use_velocity/use_attitude".into(),
-            value: format!("{} rows", rows.len()),
-            allowed: "at least one measurement block".into(),
-        }),
+        None => Err(baselines::Error::InvalidParameter(InvalidParameter::new(
+            "pidr-ekf.use_position/use_velocity/use_attitude",
+            format!("{} rows", rows.len()),
+            "at least one measurement block",
+        ))),
     }
 }

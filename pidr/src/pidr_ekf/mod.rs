@@ -128,15 +128,7 @@ pub(crate) fn check_measurements(
 /// the PiDR-EKF.
 pub fn from_baselines(e: baselines::Error) -> Error {
     match e {
-        baselines::Error::InvalidParameter {
-            field,
-            value,
-            allowed,
-        } => Error::InvalidConfig {
-            field,
-            value,
-            allowed,
-        },
+        baselines::Error::InvalidParameter(p) => Error::InvalidConfig(p),
         baselines::Error::Nav(n) => Error::Nav(n),
         other => Error::Nav(nav::Error::Method {
             method: NAME.into(),

@@ -27,10 +27,11 @@
 //! changes over a mission; these three numbers are assumed, not measured.
 
 use super::spectral::{check_components, SpectralProcess};
-use crate::validate::{in_range, invalid, non_negative, positive};
+use crate::validate::invalid;
 use crate::Result;
 use nalgebra::Vector3;
 use nav::units::DEG;
+use nav::validate::{in_range, non_negative, positive};
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 

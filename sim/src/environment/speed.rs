@@ -24,8 +24,8 @@
 //! controller holds its set point to about the same.
 
 use super::spectral::{check_components, SpectralProcess};
-use crate::validate::{in_range, positive};
 use crate::Result;
+use nav::validate::{in_range, positive};
 use rand::Rng;
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};

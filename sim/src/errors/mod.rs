@@ -53,7 +53,8 @@ pub use spec::{AccelErrorSpec, GyroErrorSpec, ImuErrorSpec};
 pub use switches::{ErrorTerm, Triad};
 
 use crate::rng::StreamKey;
-use crate::{Error, Result};
+use crate::validate::invalid;
+use crate::Result;
 use nav::{Body, ImuIncrement, ImuSample, Vec3};
 
 /// The validated IMU error model, in SI units. Built from an [`ImuErrorSpec`] by
@@ -71,7 +72,7 @@ impl ImuErrorModel {
     /// `field_prefix.accel.<field>` (or without the prefix when it is empty).
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] naming the field, the value and the allowed range for a
+    /// [`crate::Error::InvalidParameter`] naming the field, the value and the allowed range for a
     /// negative or non-finite value, a zero correlation time with a non-zero bias instability,
     /// a scale factor above 1e5 ppm, a misalignment above 100 mrad or a non-positive range.
     pub fn from_spec(spec: &ImuErrorSpec, field_prefix: &str) -> Result<Self> {
@@ -129,7 +130,7 @@ impl ImuErrorModel {
     /// differences of the samples. Returns a new vector; `ideal` is not modified.
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] when `rate_hz` is not finite and > 0, or a sample has a
+    /// [`crate::Error::InvalidParameter`] when `rate_hz` is not finite and > 0, or a sample has a
     /// non-finite value or a time that does not increase strictly.
     pub fn corrupt_rates(
         &self,
@@ -147,8 +148,8 @@ impl ImuErrorModel {
     /// own `dt`). Returns a new vector; `ideal` is not modified.
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] when `rate_hz` is not finite and > 0, or an increment has a
-    /// non-finite value or a `dt` that is not finite and > 0.
+    /// [`crate::Error::InvalidParameter`] when `rate_hz` is not finite and > 0, or an increment has
+    /// a non-finite value or a `dt` that is not finite and > 0.
     pub fn corrupt_increments(
         &self,
         ideal: &[ImuIncrement],
@@ -190,30 +191,22 @@ impl ImuErrorModel {
     }
 }
 
-fn invalid(field: String, value: impl std::fmt::Display, allowed: &str) -> Error {
-    Error::InvalidParameter {
-        field,
-        value: value.to_string(),
-        allowed: allowed.to_string(),
-    }
-}
-
 fn check_rate(rate_hz: f64) -> Result<()> {
     if rate_hz.is_finite() && rate_hz > 0.0 {
         Ok(())
     } else {
-        Err(invalid("rate_hz".into(), rate_hz, "finite and > 0 Hz"))
+        Err(invalid("rate_hz", rate_hz, "finite and > 0 Hz"))
     }
 }
 
 fn check_times(times: &[f64]) -> Result<()> {
     for (k, t) in times.iter().enumerate() {
         if !t.is_finite() {
-            return Err(invalid(format!("imu[{k}].t"), t, "finite"));
+            return Err(invalid(&format!("imu[{k}].t"), t, "finite"));
         }
         if k > 0 && *t <= times[k - 1] {
             return Err(invalid(
-                format!("imu[{k}].t"),
+                &format!("imu[{k}].t"),
                 t,
                 &format!("strictly greater than imu[{}].t = {}", k - 1, times[k - 1]),
             ));
@@ -226,14 +219,14 @@ fn check_samples(samples: &[ImuSample]) -> Result<()> {
     for (k, s) in samples.iter().enumerate() {
         if !s.f_b.is_finite() {
             return Err(invalid(
-                format!("imu[{k}].f_b"),
+                &format!("imu[{k}].f_b"),
                 format!("{:?}", s.f_b),
                 "finite",
             ));
         }
         if !s.w_b.is_finite() {
             return Err(invalid(
-                format!("imu[{k}].w_b"),
+                &format!("imu[{k}].w_b"),
                 format!("{:?}", s.w_b),
                 "finite",
             ));
@@ -247,7 +240,7 @@ fn check_dt(k: usize, dt: f64) -> Result<()> {
     if dt.is_finite() && dt > 0.0 {
         Ok(())
     } else {
-        Err(invalid(format!("imu[{k}].dt"), dt, "finite and > 0 s"))
+        Err(invalid(&format!("imu[{k}].dt"), dt, "finite and > 0 s"))
     }
 }
 
@@ -255,18 +248,18 @@ fn check_increments(incs: &[ImuIncrement]) -> Result<()> {
     for (k, i) in incs.iter().enumerate() {
         check_dt(k, i.dt)?;
         if !i.t.is_finite() {
-            return Err(invalid(format!("imu[{k}].t"), i.t, "finite"));
+            return Err(invalid(&format!("imu[{k}].t"), i.t, "finite"));
         }
         if !i.dtheta.is_finite() {
             return Err(invalid(
-                format!("imu[{k}].dtheta"),
+                &format!("imu[{k}].dtheta"),
                 format!("{:?}", i.dtheta),
                 "finite",
             ));
         }
         if !i.dv.is_finite() {
             return Err(invalid(
-                format!("imu[{k}].dv"),
+                &format!("imu[{k}].dv"),
                 format!("{:?}", i.dv),
                 "finite",
             ));

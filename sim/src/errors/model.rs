@@ -7,6 +7,7 @@ use nav::units::{
     DEG_PER_H, DEG_PER_S, DEG_PER_S_PER_SQRT_HZ, MICRO_G, MICRO_G_PER_SQRT_HZ, MILLI_G,
     STANDARD_GRAVITY,
 };
+use nav::validate::InvalidParameter;
 use nav::{Body, Vec3};
 
 /// One part per million (dimensionless).
@@ -117,11 +118,7 @@ struct Checker<'a> {
 
 impl Checker<'_> {
     fn fail(&self, field: &str, value: impl std::fmt::Display, allowed: &str) -> Error {
-        Error::InvalidParameter {
-            field: join(self.prefix, field),
-            value: value.to_string(),
-            allowed: allowed.to_string(),
-        }
+        InvalidParameter::new(join(self.prefix, field), value, allowed).into()
     }
     /// A finite value >= 0 (0 switches the term off), at most `max`.
     fn non_negative(&self, field: &str, v: f64, max: f64) -> Result<f64> {

@@ -1,7 +1,8 @@
 //! Switching error terms on and off, and scaling a spec for IMU-grade sweeps.
 
 use super::spec::{AccelErrorSpec, GyroErrorSpec, ImuErrorSpec};
-use crate::{Error, Result};
+use crate::validate::invalid;
+use crate::Result;
 
 /// One error term of the model (for ablations: [`ImuErrorSpec::without`], [`ImuErrorSpec::only`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -139,14 +140,11 @@ impl ImuErrorSpec {
     /// times, quantization steps and ranges are properties of the sensor design and stay.
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] (field `noise_scale`) when the factor is not finite and >= 0.
+    /// [`crate::Error::InvalidParameter`] (field `noise_scale`) when the factor is not finite and
+    /// >= 0.
     pub fn scaled(&self, noise_scale: f64) -> Result<Self> {
         if !(noise_scale.is_finite() && noise_scale >= 0.0) {
-            return Err(Error::InvalidParameter {
-                field: "noise_scale".into(),
-                value: noise_scale.to_string(),
-                allowed: "finite and >= 0".into(),
-            });
+            return Err(invalid("noise_scale", noise_scale, "finite and >= 0"));
         }
         let k = noise_scale;
         let mut s = self.clone();

@@ -25,10 +25,11 @@
 
 use super::segments::{add_depth_change, add_turn};
 use crate::motion::{Motion, MotionBuilder, Targets};
-use crate::validate::{finite, finite3, in_range, invalid, non_negative, positive};
+use crate::validate::invalid;
 use crate::Result;
 use nalgebra::Vector3;
 use nav::units::DEG;
+use nav::validate::{finite, finite3, in_range, non_negative, positive};
 use serde::{Deserialize, Serialize};
 
 fn default_turn_radius() -> f64 {

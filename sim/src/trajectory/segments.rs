@@ -35,10 +35,11 @@
 //! not name hold their values, so a turn while pitched is a helix.
 
 use crate::motion::{MotionBuilder, Targets};
-use crate::validate::{finite, finite3, in_range, invalid, non_negative, positive};
+use crate::validate::invalid;
 use crate::Result;
 use nalgebra::Vector3;
 use nav::units::DEG;
+use nav::validate::{finite, finite3, in_range, non_negative, positive};
 use serde::{Deserialize, Serialize};
 
 /// Longest default turn-rate ramp of a turn \[s\].

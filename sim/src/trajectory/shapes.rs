@@ -12,10 +12,11 @@
 use super::segments::{add_stop, add_turn, integrate01};
 use super::TrajectorySpec;
 use crate::motion::{smoothstep, Motion, MotionBuilder, Targets};
-use crate::validate::{finite, finite3, in_range, invalid, non_negative, positive};
+use crate::validate::invalid;
 use crate::Result;
 use nalgebra::Vector3;
 use nav::units::DEG;
+use nav::validate::{finite, finite3, in_range, non_negative, positive};
 use serde::{Deserialize, Serialize};
 
 fn default_still() -> f64 {

@@ -15,7 +15,8 @@ mod stepper;
 use crate::earth_model::{EarthModel, EarthTerms};
 use crate::ideal_imu::{to_imu, IdealImu, Mounting, SensorNode};
 use crate::motion::Motion;
-use crate::{Error, Result};
+use crate::validate::invalid;
+use crate::Result;
 use geodetic::Geo;
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use nav::{
@@ -259,14 +260,10 @@ impl Truth {
     /// of at most 10 ms (past the stored checkpoints, from the last one).
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] for a negative or non-finite `t`.
+    /// [`crate::Error::InvalidParameter`] for a negative or non-finite `t`.
     pub fn kinematics_at(&self, t: f64) -> Result<Kinematics> {
         if !(t.is_finite() && t >= 0.0) {
-            return Err(Error::InvalidParameter {
-                field: "t".into(),
-                value: format!("{t}"),
-                allowed: "a finite time >= 0 s".into(),
-            });
+            return Err(invalid("t", t, "a finite time >= 0 s"));
         }
         let cps = self.checkpoints();
         let i = ((t / CHECKPOINT_SPACING).floor() as usize).min(cps.len() - 1);
@@ -292,7 +289,7 @@ impl Truth {
     /// mounting.
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] for a non-positive or non-finite rate.
+    /// [`crate::Error::InvalidParameter`] for a non-positive or non-finite rate.
     pub fn generate(
         &self,
         rate_hz: f64,
@@ -301,11 +298,7 @@ impl Truth {
         streams: ImuStreams,
     ) -> Result<TruthRun> {
         if !(rate_hz.is_finite() && rate_hz > 0.0) {
-            return Err(Error::InvalidParameter {
-                field: "imu_rate_hz".into(),
-                value: format!("{rate_hz}"),
-                allowed: "a finite rate > 0 Hz".into(),
-            });
+            return Err(invalid("imu_rate_hz", rate_hz, "a finite rate > 0 Hz"));
         }
         let lever = mounts.iter().any(|m| m.lever_arm_b.norm() > 0.0);
         let raw: Vec<_> = mounts.iter().map(Mounting::raw).collect();
