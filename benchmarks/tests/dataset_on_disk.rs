@@ -112,18 +112,7 @@ fn a_written_dataset_holds_the_studys_records_and_trains() {
 fn morpi_is_fitted_and_navigates_from_the_command_line() {
     let root = tempfile::tempdir().unwrap();
     let p = |n: &str| root.path().join(n).display().to_string();
-    for (seed, dir) in [("2", "fit"), ("3", "test")] {
-        let (ok, err) = run(&[
-            "simulate",
-            "--scenario",
-            "snake",
-            "--seed",
-            seed,
-            "--out",
-            &p(dir),
-        ]);
-        assert!(ok, "{err}");
-    }
+    common::snake_fit_and_test(root.path());
     let (ok, err) = run(&[
         "train",
         "--method",

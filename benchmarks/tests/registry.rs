@@ -15,18 +15,7 @@ const TINY: &str = "[training]\nmax_epochs = 2\n[network]\nhidden_width = 16\n";
 fn every_registry_id_navigates_from_the_command_line() {
     let root = tempfile::tempdir().unwrap();
     let p = |n: &str| root.path().join(n).display().to_string();
-    for (seed, dir) in [("2", "fit"), ("3", "test")] {
-        let (ok, err) = run(&[
-            "simulate",
-            "--scenario",
-            "snake",
-            "--seed",
-            seed,
-            "--out",
-            &p(dir),
-        ]);
-        assert!(ok, "{err}");
-    }
+    common::snake_fit_and_test(root.path());
     std::fs::write(root.path().join("tiny.toml"), TINY).unwrap();
     let imu = format!("{}/imu-dot.csv", p("test"));
     let gt = format!("{}/gt.csv", p("test"));

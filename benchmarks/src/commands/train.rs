@@ -234,6 +234,25 @@ pub struct MorpiFit {
     pub plane: String,
 }
 
+/// Reads the JSON fit `file` of a model directory written by `train --method <methods>`
+/// (`what` says what it holds); its path and value.
+fn read_fit<T: serde::de::DeserializeOwned>(
+    dir: &Path,
+    file: &str,
+    what: &str,
+    methods: &str,
+) -> Result<(std::path::PathBuf, T)> {
+    let path = dir.join(file);
+    let text = std::fs::read_to_string(&path).with_context(|| {
+        format!(
+            "reading {} ({what} from `pidr-bench train --method {methods}`)",
+            path.display()
+        )
+    })?;
+    let fit = serde_json::from_str(&text).with_context(|| format!("parsing {}", path.display()))?;
+    Ok((path, fit))
+}
+
 /// The format tag of [`MorpiFit`].
 pub const MORPI_FORMAT: &str = "pidr-bench-morpi-v1";
 
@@ -243,15 +262,7 @@ impl MorpiFit {
     /// # Errors
     /// A missing, unreadable or malformed file, or another format, naming the file.
     pub fn load(dir: &Path) -> Result<Self> {
-        let path = dir.join(MORPI_FILE);
-        let text = std::fs::read_to_string(&path).with_context(|| {
-            format!(
-                "reading {} (a MoRPI model from `pidr-bench train --method morpi-a|morpi-g`)",
-                path.display()
-            )
-        })?;
-        let fit: Self =
-            serde_json::from_str(&text).with_context(|| format!("parsing {}", path.display()))?;
+        let (path, fit): (_, Self) = read_fit(dir, MORPI_FILE, "a MoRPI model", "morpi-a|morpi-g")?;
         if fit.format != MORPI_FORMAT || !(fit.gain.is_finite() && fit.gain > 0.0) {
             bail!(
                 "{}: format '{}' with gain {}: expected format {MORPI_FORMAT} and a finite gain > 0",
@@ -372,15 +383,8 @@ impl FloorFit {
     /// # Errors
     /// A missing, unreadable or malformed file, or another format, naming the file.
     pub fn load(dir: &Path) -> Result<Self> {
-        let path = dir.join(FLOOR_FILE);
-        let text = std::fs::read_to_string(&path).with_context(|| {
-            format!(
-                "reading {} (a floor from `pidr-bench train --method train-mean|motion-prior`)",
-                path.display()
-            )
-        })?;
-        let fit: Self =
-            serde_json::from_str(&text).with_context(|| format!("parsing {}", path.display()))?;
+        let (path, fit): (_, Self) =
+            read_fit(dir, FLOOR_FILE, "a floor", "train-mean|motion-prior")?;
         if fit.format != FLOOR_FORMAT || fit.training.is_empty() {
             bail!(
                 "{}: format '{}' with {} training runs: expected format {FLOOR_FORMAT} and at least one run",

@@ -418,27 +418,35 @@ pub fn navigate_baseline(input: &NavigateInput) -> Result<nav::Trajectory> {
     let config = spec.validate()?;
     let method: Method = input.id.parse()?;
     let morpi = matches!(method, Method::MorpiA | Method::MorpiG);
-    let gain = match (morpi, input.model) {
-        (true, Some(dir)) => {
-            let fit = crate::commands::train::MorpiFit::load(dir)?;
-            if fit.method != input.id {
-                anyhow::bail!(
-                    "--model {} holds a {} fit, not {}",
-                    dir.display(),
-                    fit.method,
-                    input.id
-                );
-            }
-            Some(fit.gain)
-        }
-        (true, None) => anyhow::bail!(
-            "--method {m} needs --model MODEL_DIR with a gain fitted by `pidr-bench train --method {m} --dataset DATA --out MODEL_DIR`",
-            m = input.id
-        ),
-        (false, _) => None,
+    let gain = if morpi {
+        let dir = model_of(input, "a gain fitted")?;
+        let fit = crate::commands::train::MorpiFit::load(dir)?;
+        same_method(&fit.method, input.id, dir)?;
+        Some(fit.gain)
+    } else {
+        None
     };
     let mut nav = config.baseline(method, gain)?;
     Ok(nav.navigate_checked(input.imu, input.initial)?)
+}
+
+/// The `--model` of a method that needs `what` (from `train --method <id>`), or the error
+/// that says how to get one.
+fn model_of<'a>(input: &NavigateInput<'a>, what: &str) -> Result<&'a std::path::Path> {
+    input.model.with_context(|| {
+        format!(
+            "--method {m} needs --model MODEL_DIR with {what} by `pidr-bench train --method {m} --dataset DATA --out MODEL_DIR`",
+            m = input.id
+        )
+    })
+}
+
+/// Refuses a model directory fitted for another method.
+fn same_method(fitted: &str, id: &str, dir: &std::path::Path) -> Result<()> {
+    if fitted != id {
+        anyhow::bail!("--model {} holds a {fitted} fit, not {id}", dir.display());
+    }
+    Ok(())
 }
 
 /// `navigate` with a floor: `stay-at-start` needs nothing, `train-mean` and `motion-prior`
@@ -451,21 +459,9 @@ pub fn navigate_floor(input: &NavigateInput) -> Result<nav::Trajectory> {
     if input.id == "stay-at-start" {
         return Ok(StayAtStart.navigate_checked(input.imu, input.initial)?);
     }
-    let Some(dir) = input.model else {
-        anyhow::bail!(
-            "--method {m} needs --model MODEL_DIR with the training GT stored by `pidr-bench train --method {m} --dataset DATA --out MODEL_DIR`",
-            m = input.id
-        );
-    };
+    let dir = model_of(input, "the training GT stored")?;
     let fit = crate::commands::train::FloorFit::load(dir)?;
-    if fit.method != input.id {
-        anyhow::bail!(
-            "--model {} holds a {} fit, not {}",
-            dir.display(),
-            fit.method,
-            input.id
-        );
-    }
+    same_method(&fit.method, input.id, dir)?;
     let gts = fit.read_gt(dir)?;
     let refs: Vec<&[PoseSample]> = gts.iter().map(Vec::as_slice).collect();
     Ok(match input.id {

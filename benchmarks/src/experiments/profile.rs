@@ -371,6 +371,9 @@ mod tests {
         )
         .unwrap_err();
         let msg = format!("{e:#}");
-        assert!(msg.contains("[pidr]") && msg.contains("hidden_width"), "{msg}");
+        assert!(
+            msg.contains("[pidr]") && msg.contains("hidden_width"),
+            "{msg}"
+        );
     }
 }

@@ -42,3 +42,21 @@ pub fn evaluate(args: &[&str]) -> serde_json::Value {
     let text = String::from_utf8(out.stdout).expect("UTF-8 output");
     serde_json::from_str(text.lines().next().expect("a JSON line")).expect("JSON")
 }
+
+/// Simulates the built-in `snake` scenario twice under `root`: master seed 2 into `fit/`
+/// (to fit or train on) and master seed 3 into `test/` (held out).
+pub fn snake_fit_and_test(root: &Path) {
+    for (seed, dir) in [("2", "fit"), ("3", "test")] {
+        let out = root.join(dir).display().to_string();
+        let (ok, err) = run(&[
+            "simulate",
+            "--scenario",
+            "snake",
+            "--seed",
+            seed,
+            "--out",
+            &out,
+        ]);
+        assert!(ok, "{err}");
+    }
+}
