@@ -25,9 +25,6 @@ use crate::check;
 use crate::ekf::{EkfNhc, EkfNhcParams, EkfNhcSpec};
 use crate::error::{Error, Result};
 use crate::ins::{Ins2d, Ins2dParams, Ins2dSpec, Ins3d, Ins3dParams, Ins3dSpec};
-use crate::metrics::{
-    evaluate_at_estimate_epochs, evaluate_at_truth_epochs, ErrorPlane, TrajectoryMetrics,
-};
 use crate::morpi::{Morpi, MorpiASpec, MorpiGSpec, MorpiParams};
 use nav::{ImuSample, Navigator, PoseSample, Trajectory};
 use serde::{Deserialize, Serialize};
@@ -216,27 +213,6 @@ impl Baseline {
             Baseline::Ins3d(n) => n,
             Baseline::Morpi(n) => n,
             Baseline::EkfNhc(n) => n,
-        }
-    }
-
-    /// Evaluates the last run's solution: MoRPI at its own segment-end epochs against
-    /// interpolated truth, every other method at the truth epochs (see [`crate::metrics`];
-    /// `path_length` is D, or `None` for the polyline length of `truth`).
-    ///
-    /// # Errors
-    /// As [`evaluate_at_truth_epochs`].
-    pub fn evaluate(
-        &self,
-        dense: &[PoseSample],
-        truth: &[PoseSample],
-        plane: ErrorPlane,
-        path_length: Option<f64>,
-    ) -> Result<TrajectoryMetrics> {
-        match self {
-            Baseline::Morpi(m) => {
-                evaluate_at_estimate_epochs(m.segment_end_poses(), truth, plane, path_length)
-            }
-            _ => evaluate_at_truth_epochs(dense, truth, plane, path_length),
         }
     }
 }

@@ -68,7 +68,7 @@ pub struct TrajectoryMetrics {
     /// Final distance error (ATE at the last epoch) \[m\].
     pub fde: f64,
     /// Total distance error PRMSE / D * 100 [%] (by definition; see the module doc).
-    pub tde_percent: f64,
+    pub tde_pct: f64,
     /// Ground-truth path length D \[m\].
     pub path_length: f64,
     /// (t_i \[s\], ATE_i \[m\]) at every evaluated epoch.
@@ -229,7 +229,7 @@ pub fn metrics_from_errors(series: Vec<(f64, f64)>, path_length: f64) -> Result<
         prmse,
         mate,
         fde,
-        tde_percent: prmse / path_length * 100.0,
+        tde_pct: prmse / path_length * 100.0,
         path_length,
         series,
         coverage: 1.0,
@@ -376,7 +376,7 @@ mod tests {
         assert!((m.prmse - 3.6f64.sqrt()).abs() < 1e-12);
         assert!((m.fde - 3.0).abs() < 1e-12);
         assert!((m.path_length - 4.0).abs() < 1e-12);
-        assert!((m.tde_percent - 3.6f64.sqrt() / 4.0 * 100.0).abs() < 1e-10);
+        assert!((m.tde_pct - 3.6f64.sqrt() / 4.0 * 100.0).abs() < 1e-10);
         assert_eq!(m.series.len(), 5);
         assert_eq!(m.series[2], (2.0, 2.0));
     }

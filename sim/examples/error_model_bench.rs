@@ -8,7 +8,7 @@
 
 use nav::{Body, ImuSample, Vec3};
 use sim::allan::{self, AllanPoint, Estimate};
-use sim::errors::{ImuErrorModel, ImuErrorSpec};
+use sim::imu_errors::{ImuErrorModel, ImuErrorSpec};
 use sim::presets;
 use sim::rng::{StreamKey, Term};
 use std::time::Instant;

@@ -12,7 +12,7 @@
 //! with the [`ImuErrorSpec`] schema and a list of `[[sources]]` (`field`, `printed`, `source`,
 //! `note`). [`load`] takes a built-in name or the path of a user file of the same schema.
 
-use crate::errors::{ImuErrorModel, ImuErrorSpec};
+use crate::imu_errors::{ImuErrorModel, ImuErrorSpec};
 use crate::validate::invalid;
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};

@@ -20,7 +20,7 @@ use nav::strapdown::{integrate_increments, integrate_rates, FlatMechanization};
 use nav::units::DEG_PER_H;
 use nav::{ImuIncrement, ImuSample, Rotation, Vec3};
 use rayon::prelude::*;
-use sim::errors::{ImuErrorModel, ImuErrorSpec};
+use sim::imu_errors::{ImuErrorModel, ImuErrorSpec};
 use sim::rng::{StreamKey, Term};
 
 /// Relative tolerance of a Monte Carlo std against its closed form (the test brief's 10 %).

@@ -3,7 +3,7 @@
 
 use nav::units::{DEG_PER_H, MILLI_G, STANDARD_GRAVITY};
 use nav::{Body, ImuIncrement, ImuSample, Vec3};
-use sim::errors::{ErrorTerm, ImuErrorModel, ImuErrorSpec, Triad};
+use sim::imu_errors::{ErrorTerm, ImuErrorModel, ImuErrorSpec, Triad};
 use sim::presets;
 use sim::rng::{StreamKey, Term};
 use sim::Error;
@@ -258,7 +258,7 @@ fn corrupt_rates_adds_exactly_the_realised_contribution_of_a_single_term() {
     ] {
         let only = model(&full_spec().only(Triad::Both, &[terms]));
         let out = only.corrupt_rates(&imu, RATE_HZ, key(9)).unwrap();
-        let series = |s: &sim::errors::StochasticSeries| match pick {
+        let series = |s: &sim::imu_errors::StochasticSeries| match pick {
             0 => s.white.clone(),
             1 => s.bias_instability.clone(),
             _ => s.random_walk.clone(),
@@ -429,8 +429,8 @@ fn invalid_spec_fields_are_named_with_their_allowed_range() {
     assert_eq!(f, "gyro.misalignment_mrad");
     assert!(a.contains("100"), "{a}");
 
-    let (f, _) = invalid_field(&full_spec().scaled(f64::NAN).unwrap_err());
-    assert_eq!(f, "noise_scale");
+    let (f, _) = invalid_field(&full_spec().with_error_scale(f64::NAN).unwrap_err());
+    assert_eq!(f, "error_scale");
 }
 
 #[test]
@@ -464,7 +464,7 @@ fn invalid_samples_are_rejected_with_their_index() {
 #[test]
 fn scaled_spec_multiplies_every_magnitude_and_keeps_design_parameters() {
     let s = full_spec();
-    let d = s.scaled(2.0).unwrap();
+    let d = s.with_error_scale(2.0).unwrap();
     assert_eq!(
         d.gyro.noise_density_deg_per_s_per_sqrt_hz,
         2.0 * s.gyro.noise_density_deg_per_s_per_sqrt_hz
@@ -484,7 +484,12 @@ fn scaled_spec_multiplies_every_magnitude_and_keeps_design_parameters() {
     );
     assert_eq!(d.gyro.range_deg_per_s, s.gyro.range_deg_per_s);
     assert_eq!(d.accel.quantization_mg, s.accel.quantization_mg);
-    assert!(model(&s.scaled(0.0).unwrap()).accel().noise_density() == 0.0);
+    assert!(
+        model(&s.with_error_scale(0.0).unwrap())
+            .accel()
+            .noise_density()
+            == 0.0
+    );
 }
 
 #[test]

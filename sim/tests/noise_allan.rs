@@ -13,7 +13,7 @@
 use nav::units::STANDARD_GRAVITY;
 use nav::{Body, ImuIncrement, ImuSample, Vec3};
 use sim::allan::{self, AllanPoint};
-use sim::errors::{process, ImuErrorModel, ImuErrorSpec};
+use sim::imu_errors::{process, ImuErrorModel, ImuErrorSpec};
 use sim::rng::{StreamKey, Term};
 
 /// Relative tolerance allowed by the test brief when the truth is outside the fit interval.

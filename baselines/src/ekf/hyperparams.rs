@@ -527,7 +527,7 @@ mod tests {
     #[test]
     fn gauss_markov_ratio_is_the_simulators() {
         // the doc of GM_ALLAN_PEAK: "the simulator uses the same mapping"
-        let sim = sim::errors::process::GM_ALLAN_PEAK_RATIO;
+        let sim = sim::imu_errors::process::GM_ALLAN_PEAK_RATIO;
         assert!(
             (GM_ALLAN_PEAK - sim).abs() < 1e-6,
             "{GM_ALLAN_PEAK} vs {sim}"

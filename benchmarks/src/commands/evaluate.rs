@@ -48,7 +48,7 @@ impl EvaluationReport {
             prmse_m: m.prmse,
             mate_m: m.mate,
             fde_m: m.fde,
-            tde_pct: m.tde_percent,
+            tde_pct: m.tde_pct,
             path_length_m: m.path_length,
             coverage: m.coverage,
         }
@@ -115,7 +115,7 @@ mod tests {
             prmse: 1.0,
             mate: 2.0,
             fde: 3.0,
-            tde_percent: 4.0,
+            tde_pct: 4.0,
             path_length: 25.0,
             series: vec![(0.0, 1.0)],
             coverage: 1.0,

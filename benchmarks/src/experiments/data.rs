@@ -183,12 +183,12 @@ pub fn simulate_records(
 /// bias (root-sum-square of the Gauss-Markov in-run sigma and the turn-on bias, drawn or
 /// fixed), the GT initialisation errors, and the mean speed over the path.
 pub fn drift_inputs(
-    model: &sim::errors::ImuErrorModel,
+    model: &sim::imu_errors::ImuErrorModel,
     scenario: &Scenario,
     path_length: f64,
     duration: f64,
 ) -> baselines::drift::DriftInputs {
-    let bias = |t: &sim::errors::TriadErrors| {
+    let bias = |t: &sim::imu_errors::TriadErrors| {
         let fixed = t.turn_on_fixed().norm() / 3f64.sqrt();
         (t.gauss_markov_sigma().powi(2) + t.turn_on_sigma().powi(2) + fixed * fixed).sqrt()
     };

@@ -119,7 +119,7 @@ impl Evaluation {
             prmse_m: m.prmse,
             mate_m: m.mate,
             fde_m: m.fde,
-            tde_pct: m.tde_percent,
+            tde_pct: m.tde_pct,
             path_length_m: m.path_length,
             epochs: m.series.len(),
             ate: thin(&m.series).into_iter().map(|(t, e)| [t, e]).collect(),

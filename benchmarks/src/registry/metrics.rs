@@ -69,7 +69,7 @@ pub const METRICS: [Metric; 4] = [
         unit: "%",
         decimals: 1,
         of: |e| e.tde_pct,
-        of_metrics: |m| m.tde_percent,
+        of_metrics: |m| m.tde_pct,
     },
 ];
 

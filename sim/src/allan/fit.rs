@@ -2,7 +2,7 @@
 //! module for the models and the interval method).
 
 use super::{check_confidence, AllanPoint, FLICKER_FLOOR_RATIO};
-use crate::errors::process::{gauss_markov_allan_variance, GM_ALLAN_PEAK_RATIO};
+use crate::imu_errors::process::{gauss_markov_allan_variance, GM_ALLAN_PEAK_RATIO};
 use crate::{Error, Result};
 use nalgebra::{DMatrix, DVector};
 use statrs::distribution::{ContinuousCDF, Normal};

@@ -11,8 +11,8 @@ pub use spec::{EarthModelKind, GroundTruthSpec, ImuSpec, OriginSpec, ScenarioSpe
 
 use crate::earth_model::EarthModel;
 use crate::environment::EnvironmentSpec;
-use crate::errors::{ImuErrorModel, ImuErrorSpec};
 use crate::ideal_imu::Mounting;
+use crate::imu_errors::{ImuErrorModel, ImuErrorSpec};
 use crate::motion::Motion;
 use crate::validate::invalid;
 use crate::{Error, Result};

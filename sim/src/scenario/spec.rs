@@ -141,7 +141,7 @@ pub struct ImuSpec {
     #[serde(default = "default_noise_scale")]
     pub noise_scale: f64,
     /// Partial override of the preset's error spec (same tables and fields as
-    /// `sim::errors::ImuErrorSpec`); the resolved scenario holds the complete merged spec.
+    /// `sim::imu_errors::ImuErrorSpec`); the resolved scenario holds the complete merged spec.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub errors: Option<toml::Table>,
 }

@@ -134,19 +134,20 @@ impl ImuErrorSpec {
         s
     }
 
-    /// The spec with every error magnitude multiplied by `noise_scale` (for sweeps of IMU grade,
+    /// The spec with every error magnitude multiplied by `error_scale` (the sweeps' IMU grade,
     /// e.g. x0.25 to x4): noise densities, bias instabilities, random walks, turn-on biases
     /// (drawn sigma and fixed value), scale factor, misalignment and g-sensitivity. Correlation
-    /// times, quantization steps and ranges are properties of the sensor design and stay.
+    /// times, quantization steps and ranges are properties of the sensor design and stay. (A
+    /// scenario IMU's `noise_scale` is another factor: the white-noise densities only.)
     ///
     /// # Errors
-    /// [`crate::Error::InvalidParameter`] (field `noise_scale`) when the factor is not finite and
+    /// [`crate::Error::InvalidParameter`] (field `error_scale`) when the factor is not finite and
     /// >= 0.
-    pub fn scaled(&self, noise_scale: f64) -> Result<Self> {
-        if !(noise_scale.is_finite() && noise_scale >= 0.0) {
-            return Err(invalid("noise_scale", noise_scale, "finite and >= 0"));
+    pub fn with_error_scale(&self, error_scale: f64) -> Result<Self> {
+        if !(error_scale.is_finite() && error_scale >= 0.0) {
+            return Err(invalid("error_scale", error_scale, "finite and >= 0"));
         }
-        let k = noise_scale;
+        let k = error_scale;
         let mut s = self.clone();
         let a = &mut s.accel;
         a.noise_density_ug_per_sqrt_hz *= k;
