@@ -179,6 +179,58 @@ pub struct FilterParams {
     /// Initial sigmas: position \[m\], velocity [m/s], roll/pitch \[rad\], yaw \[rad\],
     /// accelerometer bias [m/s^2], gyro bias [rad/s].
     pub initial_sigma: InitialSigma,
+    /// Gauss-Markov sigma of the accelerometer bias instability [m/s^2] (in the initial
+    /// accelerometer-bias sigma beside the turn-on bias).
+    pub accel_bias_gm_sigma: f64,
+    /// Gauss-Markov sigma of the gyro bias instability [rad/s].
+    pub gyro_bias_gm_sigma: f64,
+}
+
+/// The figures of the IMU a filter is matched to, SI units (what a simulation knows of the
+/// IMU it simulated); see [`FilterParams::with_imu`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ImuFigures {
+    /// Accelerometer white-noise density [m/s^2/sqrt(Hz)].
+    pub accel_noise_density: f64,
+    /// Gyro white-noise density [rad/s/sqrt(Hz)].
+    pub gyro_noise_density: f64,
+    /// Accelerometer turn-on bias sigma [m/s^2].
+    pub accel_turn_on_bias: f64,
+    /// Gyro turn-on bias sigma [rad/s].
+    pub gyro_turn_on_bias: f64,
+}
+
+/// The initial accelerometer-bias sigma: turn-on and instability parts combined (floored so
+/// the covariance stays positive definite).
+fn accel_bias_sigma(turn_on: f64, gm: f64) -> f64 {
+    (turn_on * turn_on + gm * gm).sqrt().max(1e-12)
+}
+
+/// The initial gyro-bias sigma (as [`accel_bias_sigma`]).
+fn gyro_bias_sigma(turn_on: f64, gm: f64) -> f64 {
+    (turn_on * turn_on + gm * gm).sqrt().max(1e-15)
+}
+
+impl FilterParams {
+    /// These parameters matched to an IMU given in SI units: its white-noise densities replace
+    /// the configured ones, and its turn-on bias sigmas join the configured bias instability in
+    /// the initial bias sigmas, by the same rule [`FilterSpec::validate`] applies to the
+    /// configured values. The values stay in SI: no round trip through the file's units.
+    ///
+    /// # Errors
+    /// [`crate::Error::InvalidParameter`] (fields `imu.*`) for a density that is not finite and
+    /// > 0, or a bias sigma that is not finite and >= 0.
+    pub fn with_imu(mut self, imu: &ImuFigures) -> Result<Self> {
+        self.accel_noise_density =
+            validate::positive("imu.accel_noise_density", imu.accel_noise_density)?;
+        self.gyro_noise_density =
+            validate::positive("imu.gyro_noise_density", imu.gyro_noise_density)?;
+        let ta = validate::non_negative("imu.accel_turn_on_bias", imu.accel_turn_on_bias)?;
+        let tg = validate::non_negative("imu.gyro_turn_on_bias", imu.gyro_turn_on_bias)?;
+        self.initial_sigma.accel_bias = accel_bias_sigma(ta, self.accel_bias_gm_sigma);
+        self.initial_sigma.gyro_bias = gyro_bias_sigma(tg, self.gyro_bias_gm_sigma);
+        Ok(self)
+    }
 }
 
 /// Initial 1-sigma uncertainty in SI units.
@@ -254,9 +306,11 @@ impl FilterSpec {
                 velocity: validate::positive(&f("initial.velocity_mps"), i.velocity_mps)?,
                 tilt: validate::positive(&f("initial.roll_pitch_deg"), i.roll_pitch_deg)? * DEG,
                 yaw: validate::positive(&f("initial.yaw_deg"), i.yaw_deg)? * DEG,
-                accel_bias: (turn_on_a * turn_on_a + ba_gm * ba_gm).sqrt().max(1e-12),
-                gyro_bias: (turn_on_g * turn_on_g + bg_gm * bg_gm).sqrt().max(1e-15),
+                accel_bias: accel_bias_sigma(turn_on_a, ba_gm),
+                gyro_bias: gyro_bias_sigma(turn_on_g, bg_gm),
             },
+            accel_bias_gm_sigma: ba_gm,
+            gyro_bias_gm_sigma: bg_gm,
         })
     }
 }
@@ -566,6 +620,42 @@ mod tests {
             msg.contains("ekf-nhc.filter.noise.bias_correlation_time_s"),
             "{msg}"
         );
+    }
+
+    #[test]
+    fn matching_an_imu_in_si_equals_configuring_it_in_file_units() {
+        // the same IMU given in the file's units and in SI gives the same filter
+        let mut spec = FilterSpec::default();
+        spec.noise.accel_noise_density_ug_per_sqrt_hz = 60.0;
+        spec.noise.gyro_noise_density_deg_per_s_per_sqrt_hz = 0.004;
+        spec.initial.accel_bias_mg = 2.0;
+        spec.initial.gyro_bias_deg_per_h = 50.0;
+        let from_file = spec.validate("filter").unwrap();
+        let from_si = FilterParams::default()
+            .with_imu(&ImuFigures {
+                accel_noise_density: 60.0 * MICRO_G_PER_SQRT_HZ,
+                gyro_noise_density: 0.004 * DEG_PER_S_PER_SQRT_HZ,
+                accel_turn_on_bias: 2.0 * MILLI_G,
+                gyro_turn_on_bias: 50.0 * DEG_PER_H,
+            })
+            .unwrap();
+        let rel = |a: f64, b: f64| ((a - b) / b).abs();
+        assert!(rel(from_si.accel_noise_density, from_file.accel_noise_density) < 1e-15);
+        assert!(rel(from_si.gyro_noise_density, from_file.gyro_noise_density) < 1e-15);
+        let (a, b) = (from_si.initial_sigma, from_file.initial_sigma);
+        assert!(rel(a.accel_bias, b.accel_bias) < 1e-15 && rel(a.gyro_bias, b.gyro_bias) < 1e-15);
+        let e = FilterParams::default()
+            .with_imu(&ImuFigures {
+                accel_noise_density: 0.0,
+                ..ImuFigures {
+                    accel_noise_density: 1.0,
+                    gyro_noise_density: 1.0,
+                    accel_turn_on_bias: 0.0,
+                    gyro_turn_on_bias: 0.0,
+                }
+            })
+            .unwrap_err();
+        assert!(e.to_string().contains("imu.accel_noise_density"), "{e}");
     }
 
     #[test]

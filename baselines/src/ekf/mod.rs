@@ -66,8 +66,8 @@ pub use consistency::{
 };
 pub use filter::{ErrorStateEkf, UpdateOutcome};
 pub use hyperparams::{
-    EkfNhcParams, EkfNhcSpec, FilterParams, FilterSpec, InitialSigma, InitialSpec, NhcParams,
-    NhcSpec, NoiseSpec, ZuptParams, ZuptSpec,
+    EkfNhcParams, EkfNhcSpec, FilterParams, FilterSpec, ImuFigures, InitialSigma, InitialSpec,
+    NhcParams, NhcSpec, NoiseSpec, ZuptParams, ZuptSpec,
 };
 pub use measurement::{
     Measurement, MeasurementModel, NonHolonomic, PositionMeasurement, PvaMeasurement, ZeroVelocity,

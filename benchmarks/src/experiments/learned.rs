@@ -153,32 +153,32 @@ pub fn run_pidr_ekf_split(ctx: &mut dyn MethodContext, split: &Split) -> Cells {
 }
 
 /// The PiDR-EKF configuration for one record: the profile's `[pidr_ekf]` section, with the
-/// filter's mechanization (flat or full) and IMU noise taken from the recording IMU (the
-/// experiment knows them; a user of `navigate` sets them in the config). The noise goes in
-/// the section's units (micro-g, deg/h) and the validation turns it back into SI: the filter's
-/// initial bias sigma combines it with the bias instability there, so setting the SI value
-/// directly would duplicate that rule.
+/// filter's mechanization (flat or full) and the recording IMU's noise densities and turn-on
+/// bias sigmas, in SI as the simulation knows them ([`baselines::ekf::FilterParams::with_imu`];
+/// a user of `navigate` sets them in the config). The turn-on sigmas are floored at 1e-3 mg and
+/// 1e-3 deg/h (an ideal IMU still gets a positive-definite initial covariance).
 ///
 /// # Errors
-/// A section that does not validate with the recording's values (names the field).
+/// A section that does not validate (names the field), or an IMU without white noise.
 pub fn pidr_ekf_config(
     section: &pidr::PidrEkfSpec,
     rec: &TrajectoryRecord,
 ) -> Result<pidr::PidrEkfConfig> {
-    use nav::units::{DEG_PER_H, DEG_PER_S_PER_SQRT_HZ, MICRO_G_PER_SQRT_HZ, MILLI_G};
-    let mut spec = section.clone();
-    spec.filter.mechanization = if rec.full_earth {
+    use nav::units::{DEG_PER_H, MILLI_G};
+    let mut cfg = section.validate()?;
+    cfg.filter.mechanization = if rec.full_earth {
         baselines::ins::MechanizationKind::Full
     } else {
         baselines::ins::MechanizationKind::Flat
     };
     let d = &rec.drift;
-    let n = &mut spec.filter.noise;
-    n.accel_noise_density_ug_per_sqrt_hz = d.accel_noise_density / MICRO_G_PER_SQRT_HZ;
-    n.gyro_noise_density_deg_per_s_per_sqrt_hz = d.gyro_noise_density / DEG_PER_S_PER_SQRT_HZ;
-    spec.filter.initial.accel_bias_mg = (d.accel_bias / MILLI_G).max(1e-3);
-    spec.filter.initial.gyro_bias_deg_per_h = (d.gyro_bias / DEG_PER_H).max(1e-3);
-    Ok(spec.validate()?)
+    cfg.filter = cfg.filter.with_imu(&baselines::ekf::ImuFigures {
+        accel_noise_density: d.accel_noise_density,
+        gyro_noise_density: d.gyro_noise_density,
+        accel_turn_on_bias: d.accel_bias.max(1e-3 * MILLI_G),
+        gyro_turn_on_bias: d.gyro_bias.max(1e-3 * DEG_PER_H),
+    })?;
+    Ok(cfg)
 }
 
 /// The PiDR-EKF measurement noise R of a trained model: the network's error statistics on
