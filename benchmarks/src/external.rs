@@ -20,7 +20,7 @@
 //! | `{out}` | where the method writes its estimate: `t_s,north_m,east_m,down_m` at least (the truth schema's other columns optional) |
 //! | `{train_list}` | a CSV `name,imu,gt` of the training trajectories (their IMU files and full GT) |
 //! | `{model_dir}` | a folder the train command fills and the navigate command reads (empty without a train command) |
-//! | `{seed}` | the study's seed |
+//! | `{seed}` | the master seed of the trainings (`--seed`; in a sweep, the run point's seed) |
 //! | `{name}` | the trajectory's name |
 //!
 //! The suite checks the exit code and the output's schema, scores the estimate like a built-in
