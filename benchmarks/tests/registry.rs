@@ -66,6 +66,25 @@ fn every_registry_id_navigates_from_the_command_line() {
         let (ok, err) = run(&["navigate", "--method", m.id, "--show-config"]);
         assert!(ok, "--show-config {}: {err}", m.id);
     }
+    // a --config a method would ignore is refused, naming it
+    let cfg = p("tiny.toml");
+    for id in ["stay-at-start", "pidr"] {
+        let mut args = vec![
+            "navigate", "--method", id, "--imu", &imu, "--gt", &gt, "--config", &cfg, "--out",
+        ];
+        let out = p(&format!("cfg-{id}.csv"));
+        args.push(&out);
+        let model = p("model-pidr");
+        if id == "pidr" {
+            args.extend(["--model", &model]);
+        }
+        let (ok, err) = run(&args);
+        assert!(
+            !ok && err.contains("takes no --config") && err.contains("tiny.toml"),
+            "{id}: {err}"
+        );
+        assert!(!root.path().join(format!("cfg-{id}.csv")).exists());
+    }
     // what a method without a model says, and a method of another command's old name
     let (ok, err) = run(&[
         "navigate",

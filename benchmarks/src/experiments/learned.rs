@@ -49,6 +49,13 @@ pub fn navigate_network(input: &NavigateInput) -> Result<Trajectory> {
         Fit::Network(k) => k,
         _ => bail!("{} is not a network", input.id),
     };
+    if let Some((_, path)) = input.config {
+        bail!(
+            "--method {} takes no --config ({} given): the model directory holds the network and its settings",
+            input.id,
+            path.display()
+        );
+    }
     let mut m = load_network(model_dir(input)?, kind)?;
     Ok(m.navigate_checked(input.imu, input.initial)?)
 }

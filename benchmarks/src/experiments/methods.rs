@@ -456,6 +456,13 @@ fn same_method(fitted: &str, id: &str, dir: &std::path::Path) -> Result<()> {
 /// A missing or mismatched `--model`, navigation failures.
 pub fn navigate_floor(input: &NavigateInput) -> Result<nav::Trajectory> {
     use baselines::floors::{MotionPrior, StayAtStart, TrainMean};
+    if let Some((_, path)) = input.config {
+        anyhow::bail!(
+            "--method {} takes no --config ({} given): a floor has no settings",
+            input.id,
+            path.display()
+        );
+    }
     if input.id == "stay-at-start" {
         return Ok(StayAtStart.navigate_checked(input.imu, input.initial)?);
     }
