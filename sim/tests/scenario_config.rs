@@ -91,6 +91,38 @@ fn resolved_scenario_round_trips_through_toml() {
     );
 }
 
+/// `error_scale` scales every error magnitude of the merged spec (preset and override), as
+/// `ImuErrorSpec::with_error_scale` does, and the resolved scenario holds it folded in: it
+/// resolves to itself and simulates the same data.
+#[test]
+fn error_scale_scales_the_merged_spec_and_is_folded_into_the_resolved_one() {
+    let plain = parse(&format!("{BASE}preset = \"xsens-dot\"\n")).expect("valid");
+    let scaled = parse(&format!(
+        "{BASE}preset = \"xsens-dot\"\nerror_scale = 2.5\n"
+    ))
+    .expect("valid");
+    assert_eq!(
+        scaled.imus()[0].errors,
+        plain.imus()[0]
+            .errors
+            .with_error_scale(2.5)
+            .expect("scales")
+    );
+    let t1 = scaled.to_toml().expect("serialises");
+    assert!(!t1.contains("error_scale"), "folded into errors:\n{t1}");
+    let again = parse(&t1).expect("resolved TOML is valid");
+    assert_eq!(again.imus()[0].errors, scaled.imus()[0].errors);
+    assert_eq!(
+        sim::simulate(&again, 0).expect("simulates"),
+        sim::simulate(&scaled, 0).expect("simulates")
+    );
+    expect_invalid(
+        &format!("{BASE}error_scale = -1.0\n"),
+        "imus[0].error_scale",
+        ">= 0",
+    );
+}
+
 #[test]
 fn every_trajectory_kind_round_trips_through_toml() {
     for name in sim::datasets::names() {

@@ -109,11 +109,8 @@ fn modified_scenario(name: &str, run: &RunPoint) -> Result<sim::Scenario> {
         }
     }
     if let Some(s) = run.f64_param("error_scale")? {
-        for (imu, cfg) in spec.imus.iter_mut().zip(scenario.imus()) {
-            let scaled = cfg.errors.with_error_scale(s)?;
-            imu.preset = None;
-            imu.errors =
-                Some(toml::Table::try_from(&scaled).context("serialising a scaled error spec")?);
+        for imu in &mut spec.imus {
+            imu.error_scale *= s;
         }
     }
     Ok(sim::Scenario::from_spec(

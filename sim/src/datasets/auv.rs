@@ -295,6 +295,7 @@ pub(super) fn imu() -> Result<ImuSpec> {
         lever_arm_m: [0.0; 3],
         mounting_deg: [0.0; 3],
         noise_scale: 1.0,
+        error_scale: 1.0,
         errors: Some(table(&text, "auv imu")?),
     })
 }

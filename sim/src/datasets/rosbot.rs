@@ -122,6 +122,7 @@ fn imus() -> Result<Vec<ImuSpec>> {
                 lever_arm_m: *arm,
                 mounting_deg: [0.0; 3],
                 noise_scale: 1.0,
+                error_scale: 1.0,
                 errors: Some(table(&text, name)?),
             })
         })

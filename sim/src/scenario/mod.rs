@@ -165,6 +165,12 @@ impl Scenario {
                 }
                 None => base,
             };
+            let error_scale = non_negative(&field("error_scale"), imu.error_scale)?;
+            let errors = if error_scale == 1.0 {
+                errors
+            } else {
+                errors.with_error_scale(error_scale)?
+            };
             let scale = non_negative(&field("noise_scale"), imu.noise_scale)?;
             let mut scaled = errors.clone();
             scaled.accel.noise_density_ug_per_sqrt_hz *= scale;
@@ -184,6 +190,7 @@ impl Scenario {
             })?;
             resolved_imus.push(ImuSpec {
                 errors: Some(table),
+                error_scale: 1.0,
                 ..imu.clone()
             });
             imus.push(ImuConfig {

@@ -35,7 +35,8 @@
 //! preset = "tactical-mems"
 //! lever_arm_m = [0.1, 0.0, -0.05]
 //! mounting_deg = [0.0, 0.0, 0.0]   # roll, pitch, yaw of the IMU axes on the body
-//! noise_scale = 1.0                # multiplies both white-noise densities
+//! noise_scale = 1.0                # multiplies both white-noise densities only
+//! error_scale = 1.0                # multiplies every error magnitude (the IMU grade)
 //! [imus.errors.gyro]               # partial override of the preset's error spec
 //! turn_on_bias_fixed_deg_per_h = [5.0, -3.0, 8.0]
 //! ```
@@ -55,6 +56,12 @@ fn default_gt_rate() -> f64 {
 }
 fn default_noise_scale() -> f64 {
     1.0
+}
+fn default_error_scale() -> f64 {
+    1.0
+}
+fn is_one(x: &f64) -> bool {
+    *x == 1.0
 }
 
 /// Which Earth model a scenario uses.
@@ -137,9 +144,14 @@ pub struct ImuSpec {
     /// Mounting rotation of the IMU axes relative to the body: roll, pitch, yaw \[deg\] (ZYX).
     #[serde(default)]
     pub mounting_deg: [f64; 3],
-    /// Factor on both white-noise densities (accelerometer and gyro).
+    /// Factor on both white-noise densities (accelerometer and gyro), nothing else.
     #[serde(default = "default_noise_scale")]
     pub noise_scale: f64,
+    /// Factor on every error magnitude of the merged error spec (the IMU grade:
+    /// [`crate::imu_errors::ImuErrorSpec::with_error_scale`]); the resolved scenario holds it
+    /// folded into `errors` (and 1 here).
+    #[serde(default = "default_error_scale", skip_serializing_if = "is_one")]
+    pub error_scale: f64,
     /// Partial override of the preset's error spec (same tables and fields as
     /// `sim::imu_errors::ImuErrorSpec`); the resolved scenario holds the complete merged spec.
     #[serde(default, skip_serializing_if = "Option::is_none")]
