@@ -253,6 +253,35 @@ fn read_fit<T: serde::de::DeserializeOwned>(
     Ok((path, fit))
 }
 
+/// Claims `args.out`, lets `extra` write its files into the staging folder, writes the fit as
+/// pretty JSON to `file` and commits the folder with the method, dataset and crate version.
+fn store_fit(
+    args: &TrainArgs,
+    inputs: &[&Path],
+    file: &str,
+    fit: &impl serde::Serialize,
+    extra: impl FnOnce(&Path) -> Result<()>,
+) -> Result<()> {
+    let dir = OutputDir::claim(
+        &args.out,
+        "train",
+        Reuse::Replace { force: args.force },
+        inputs,
+    )?;
+    let staging = dir.staging()?.to_path_buf();
+    extra(&staging)?;
+    sim::io::atomic::write_file(
+        &staging.join(file),
+        (serde_json::to_string_pretty(fit)? + "\n").as_bytes(),
+    )?;
+    let mut details = serde_json::Map::new();
+    details.insert("method".into(), args.method.clone().into());
+    details.insert("dataset".into(), args.dataset.clone().into());
+    details.insert("crate_version".into(), env!("CARGO_PKG_VERSION").into());
+    dir.commit(details)?;
+    Ok(())
+}
+
 /// The format tag of [`MorpiFit`].
 pub const MORPI_FORMAT: &str = "pidr-bench-morpi-v1";
 
@@ -332,22 +361,7 @@ fn fit_morpi(
         training: data.iter().map(|d| d.name.clone()).zip(lengths).collect(),
         plane: plane_name.into(),
     };
-    let dir = OutputDir::claim(
-        &args.out,
-        "train",
-        Reuse::Replace { force: args.force },
-        inputs,
-    )?;
-    let staging = dir.staging()?.to_path_buf();
-    sim::io::atomic::write_file(
-        &staging.join(MORPI_FILE),
-        (serde_json::to_string_pretty(&stored)? + "\n").as_bytes(),
-    )?;
-    let mut details = serde_json::Map::new();
-    details.insert("method".into(), name.into());
-    details.insert("dataset".into(), args.dataset.clone().into());
-    details.insert("crate_version".into(), env!("CARGO_PKG_VERSION").into());
-    dir.commit(details)?;
+    store_fit(args, inputs, MORPI_FILE, &stored, |_| Ok(()))?;
     eprintln!(
         "fitted {name} on {} trajectories: gain {:.6}; model in {}",
         data.len(),
@@ -425,27 +439,14 @@ fn store_floor(args: &TrainArgs, inputs: &[&Path], data: &[TrajectoryData]) -> R
         method: args.method.clone(),
         training: data.iter().map(|d| d.name.clone()).collect(),
     };
-    let dir = OutputDir::claim(
-        &args.out,
-        "train",
-        Reuse::Replace { force: args.force },
-        inputs,
-    )?;
-    let staging = dir.staging()?.to_path_buf();
-    for (k, d) in data.iter().enumerate() {
-        let p = staging.join(FloorFit::gt_file(k));
-        sim::io::write_poses(&p, &d.gt, d.gt.iter().all(|g| g.geodetic.is_some()))
-            .with_context(|| format!("writing {}", p.display()))?;
-    }
-    sim::io::atomic::write_file(
-        &staging.join(FLOOR_FILE),
-        (serde_json::to_string_pretty(&stored)? + "\n").as_bytes(),
-    )?;
-    let mut details = serde_json::Map::new();
-    details.insert("method".into(), args.method.clone().into());
-    details.insert("dataset".into(), args.dataset.clone().into());
-    details.insert("crate_version".into(), env!("CARGO_PKG_VERSION").into());
-    dir.commit(details)?;
+    store_fit(args, inputs, FLOOR_FILE, &stored, |staging| {
+        for (k, d) in data.iter().enumerate() {
+            let p = staging.join(FloorFit::gt_file(k));
+            sim::io::write_poses(&p, &d.gt, d.gt.iter().all(|g| g.geodetic.is_some()))
+                .with_context(|| format!("writing {}", p.display()))?;
+        }
+        Ok(())
+    })?;
     eprintln!(
         "stored the GT of {} training trajectories for {}; model in {}",
         data.len(),
