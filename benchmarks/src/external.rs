@@ -316,6 +316,31 @@ impl External {
     }
 }
 
+impl External {
+    /// Every test record navigated with the model `model` (from [`External::train`]; its
+    /// error fails every cell) and scored, each run in the folder `work(record name)` gives;
+    /// one result per record, a failure carrying the method's id.
+    pub fn cells(
+        &self,
+        model: &Result<PathBuf>,
+        test: &[TrajectoryRecord],
+        seed: u64,
+        mut work: impl FnMut(&str) -> Result<PathBuf>,
+    ) -> Vec<Result<crate::experiments::methods::Evaluation>> {
+        test.iter()
+            .map(|rec| {
+                let r = match model {
+                    Ok(dir) => work(&rec.name)
+                        .and_then(|w| self.navigate(rec, seed, &w, dir))
+                        .and_then(|est| crate::experiments::methods::score(&self.name, rec, &est)),
+                    Err(e) => Err(anyhow::anyhow!("{e:#}")),
+                };
+                r.with_context(|| format!("external method {}", self.id))
+            })
+            .collect()
+    }
+}
+
 /// A fresh working folder for outside methods under the system's temporary folder (removed by
 /// the caller).
 ///

@@ -6,18 +6,8 @@
 use std::path::Path;
 use std::process::Command;
 
-const TINY: &str = r#"
-name = "tiny-external"
-description = "test profile: 16-wide networks, two epochs, three outside methods"
-[pidr.training]
-max_epochs = 2
-[pidr.network]
-hidden_width = 16
-[morpi_pinn.training]
-max_epochs = 2
-[morpi_pinn.network]
-hidden_width = 16
-
+/// The outside methods of the test profile (appended to `common::TINY_PROFILE`).
+const EXTERNALS: &str = r#"
 [[external]]
 id = "gyro-dr"
 name = "gyro DR (Python)"
@@ -55,7 +45,11 @@ fn outside_methods_run_in_the_study_and_failures_become_failed_cells() {
         .collect();
     std::fs::write(
         &profile,
-        format!("{TINY}\n[methods]\nrobot = [{}]\n", ids.join(", ")),
+        format!(
+            "{}{EXTERNALS}\n[methods]\nrobot = [{}]\n",
+            common::TINY_PROFILE,
+            ids.join(", ")
+        ),
     )
     .unwrap();
     let out = dir.path().join("report");
@@ -117,7 +111,11 @@ fn outside_methods_run_in_the_study_and_failures_become_failed_cells() {
     );
 
     let bad = dir.path().join("bad.toml");
-    std::fs::write(&bad, TINY.replace("{out}", "{output}")).unwrap();
+    std::fs::write(
+        &bad,
+        format!("{}{EXTERNALS}", common::TINY_PROFILE).replace("{out}", "{output}"),
+    )
+    .unwrap();
     let (ok, err) = run(
         &[
             "reproduce",

@@ -13,18 +13,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-const TINY: &str = r#"
-name = "tiny"
-description = "test profile: 16-wide networks, two epochs"
-[pidr.training]
-max_epochs = 2
-[pidr.network]
-hidden_width = 16
-[morpi_pinn.training]
-max_epochs = 2
-[morpi_pinn.network]
-hidden_width = 16
-"#;
+mod common;
+use common::TINY_PROFILE as TINY;
 
 fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_pidr-bench"))

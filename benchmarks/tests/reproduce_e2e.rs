@@ -7,18 +7,8 @@ use benchmarks::commands::reproduce;
 use std::fs;
 use std::path::Path;
 
-const TINY: &str = r#"
-name = "tiny"
-description = "test profile: 16-wide networks, two epochs"
-[pidr.training]
-max_epochs = 2
-[pidr.network]
-hidden_width = 16
-[morpi_pinn.training]
-max_epochs = 2
-[morpi_pinn.network]
-hidden_width = 16
-"#;
+mod common;
+use common::TINY_PROFILE as TINY;
 
 fn is_png(p: &Path) -> bool {
     fs::read(p)

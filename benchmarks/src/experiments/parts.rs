@@ -148,20 +148,10 @@ fn external_cells(study: &mut Study, id: &str, split: &Split) -> Cells {
         anyhow::bail!("no outside method {id} in the profile");
     };
     let model = study.external_model(&ext, split.train);
-    Ok(split
-        .test
-        .iter()
-        .map(|rec| {
-            let r = match &model {
-                Ok(dir) => study
-                    .external_work(&format!("{}-{}", ext.id, rec.name))
-                    .and_then(|work| ext.navigate(rec, study.seed, &work, dir))
-                    .and_then(|est| super::methods::score(&ext.name, rec, &est)),
-                Err(e) => Err(anyhow::anyhow!("{e:#}")),
-            };
-            r.with_context(|| format!("external method {}", ext.id))
-        })
-        .collect())
+    let seed = study.seed;
+    Ok(ext.cells(&model, split.test, seed, |name| {
+        study.external_work(&format!("{}-{name}", ext.id))
+    }))
 }
 
 /// The name of the ablation's group of floors.

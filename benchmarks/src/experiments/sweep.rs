@@ -251,17 +251,12 @@ fn run_external(
         Err(e) => return test.iter().map(|_| Err(anyhow::anyhow!("{e:#}"))).collect(),
     };
     let model = root.join("model");
-    let trained = ext.train(train, seed, &root, &model);
-    let out = test
-        .iter()
-        .enumerate()
-        .map(|(k, r)| match &trained {
-            Ok(()) => ext
-                .navigate(r, seed, &root.join(format!("run-{k}")), &model)
-                .and_then(|est| crate::experiments::methods::score(&ext.name, r, &est)),
-            Err(e) => Err(anyhow::anyhow!("{e:#}")),
-        })
-        .collect();
+    let trained = ext.train(train, seed, &root, &model).map(|()| model);
+    let mut k = 0;
+    let out = ext.cells(&trained, test, seed, |_| {
+        k += 1;
+        Ok(root.join(format!("run-{k}")))
+    });
     let _ = std::fs::remove_dir_all(&root);
     out
 }

@@ -4,6 +4,21 @@
 use std::path::Path;
 use std::process::Command;
 
+/// A profile for tests: the quick profile's settings with 16-wide networks trained for two
+/// epochs.
+pub const TINY_PROFILE: &str = r#"
+name = "tiny"
+description = "test profile: 16-wide networks, two epochs"
+[pidr.training]
+max_epochs = 2
+[pidr.network]
+hidden_width = 16
+[morpi_pinn.training]
+max_epochs = 2
+[morpi_pinn.network]
+hidden_width = 16
+"#;
+
 /// Runs `pidr-bench` with `args`: whether it succeeded, and its stderr.
 pub fn run(args: &[&str]) -> (bool, String) {
     output(Command::new(env!("CARGO_BIN_EXE_pidr-bench")).args(args))
