@@ -151,7 +151,7 @@ fn network_cells(
 pub fn run_pidr_ekf_split(ctx: &mut dyn MethodContext, split: &Split) -> Cells {
     let model = ctx.network(pidr::ModelKind::Pidr, split)?;
     let noise = pidr_ekf_noise(&model, split.train);
-    let section = ctx.pidr_ekf().clone();
+    let section = *ctx.pidr_ekf();
     Ok(split
         .test
         .iter()
@@ -159,20 +159,20 @@ pub fn run_pidr_ekf_split(ctx: &mut dyn MethodContext, split: &Split) -> Cells {
         .collect())
 }
 
-/// The PiDR-EKF configuration for one record: the profile's `[pidr_ekf]` section, with the
+/// The PiDR-EKF configuration for one record: the profile's validated `[pidr_ekf]` section, with the
 /// filter's mechanization (flat or full) and the recording IMU's noise densities and turn-on
 /// bias sigmas, in SI as the simulation knows them ([`baselines::ekf::FilterParams::with_imu`];
 /// a user of `navigate` sets them in the config). The turn-on sigmas are floored at 1e-3 mg and
 /// 1e-3 deg/h (an ideal IMU still gets a positive-definite initial covariance).
 ///
 /// # Errors
-/// A section that does not validate (names the field), or an IMU without white noise.
+/// An IMU without white noise (names the field).
 pub fn pidr_ekf_config(
-    section: &pidr::PidrEkfSpec,
+    section: &pidr::PidrEkfConfig,
     rec: &TrajectoryRecord,
 ) -> Result<pidr::PidrEkfConfig> {
     use nav::units::{DEG_PER_H, MILLI_G};
-    let mut cfg = section.validate()?;
+    let mut cfg = *section;
     cfg.filter.mechanization = if rec.full_earth {
         baselines::ins::MechanizationKind::Full
     } else {
@@ -216,7 +216,7 @@ pub fn pidr_ekf_noise(
 /// The noise's error, filter or evaluation failures, naming the trajectory.
 pub fn run_pidr_ekf(
     model: &pidr::TrainedModel,
-    config: &pidr::PidrEkfSpec,
+    config: &pidr::PidrEkfConfig,
     noise: &Result<pidr::pidr_ekf::MeasurementNoise>,
     rec: &TrajectoryRecord,
 ) -> Result<Evaluation> {

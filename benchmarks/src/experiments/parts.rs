@@ -81,7 +81,7 @@ impl MethodContext for StudyContext<'_> {
         &self.study.profile.baselines
     }
 
-    fn pidr_ekf(&self) -> &pidr::PidrEkfSpec {
+    fn pidr_ekf(&self) -> &pidr::PidrEkfConfig {
         &self.study.profile.pidr_ekf
     }
 

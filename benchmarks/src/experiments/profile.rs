@@ -117,10 +117,9 @@ pub struct Profile {
     pub morpi_pinn: pidr::PidrConfig,
     /// Baselines configuration.
     pub baselines: baselines::BaselinesConfig,
-    /// PiDR-EKF configuration as written (validated when the profile is read; the filter's
-    /// mechanization and IMU noise are filled in per recording, see
-    /// `experiments::learned::pidr_ekf_config`).
-    pub pidr_ekf: pidr::PidrEkfSpec,
+    /// PiDR-EKF configuration (the filter's mechanization and IMU noise are set per
+    /// recording, see `experiments::learned::pidr_ekf_config`).
+    pub pidr_ekf: pidr::PidrEkfConfig,
     /// The PiDR section as written (the ablation variants start from it).
     pidr_spec: pidr::PidrSpec,
     /// The dataset variant of each platform.
@@ -192,7 +191,8 @@ impl Profile {
             .baselines
             .validate()
             .with_context(|| format!("{origin}: section [baselines]"))?;
-        spec.pidr_ekf
+        let pidr_ekf = spec
+            .pidr_ekf
             .validate()
             .with_context(|| format!("{origin}: section [pidr_ekf]"))?;
         let externals = {
@@ -229,7 +229,7 @@ impl Profile {
             pidr,
             morpi_pinn,
             baselines,
-            pidr_ekf: spec.pidr_ekf.clone(),
+            pidr_ekf,
             pidr_spec: spec.pidr.clone(),
             datasets: spec
                 .datasets

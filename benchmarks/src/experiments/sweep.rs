@@ -182,7 +182,7 @@ impl MethodContext for SweepContext<'_> {
         &self.profile.baselines
     }
 
-    fn pidr_ekf(&self) -> &pidr::PidrEkfSpec {
+    fn pidr_ekf(&self) -> &pidr::PidrEkfConfig {
         &self.profile.pidr_ekf
     }
 

@@ -96,7 +96,7 @@ pub trait MethodContext {
     /// The baselines configuration.
     fn baselines(&self) -> &baselines::BaselinesConfig;
     /// The PiDR-EKF configuration (the profile's `[pidr_ekf]`).
-    fn pidr_ekf(&self) -> &pidr::PidrEkfSpec;
+    fn pidr_ekf(&self) -> &pidr::PidrEkfConfig;
     /// A network of `kind` trained on `split.train` (the same one for every call with the
     /// same kind and split).
     ///
