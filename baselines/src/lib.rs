@@ -13,6 +13,7 @@
 //! | [`ekf`] | error-state EKF core, measurement models, `ekf-nhc`, NEES/NIS |
 //! | [`floors`] | `stay-at-start`, `train-mean`, `motion-prior`: the trivial predictors every method must beat |
 //! | [`drift`] | closed-form position-error growth of an unaided INS per error source |
+//! | [`epochs`] | a reference at its own times onto the IMU's epochs (interpolated) |
 //! | [`metrics`] | ATE series, PRMSE, MATE, FDE, TDE, interpolation to evaluation epochs |
 //! | [`robust`] | median and MAD-based standard deviation (noise estimates of the metrics and MoRPI) |
 //! | [`stationary`] | stationarity statistics and stop detection |
@@ -22,6 +23,7 @@
 pub mod config;
 pub mod drift;
 pub mod ekf;
+pub mod epochs;
 pub mod error;
 pub mod floors;
 pub mod ins;

@@ -49,9 +49,14 @@ pub struct ImportArgs {
     /// Column map TOML (columns, units, axes, time alignment; see `benchmarks/maps/xsens-dot.toml`).
     #[arg(long)]
     pub map: PathBuf,
-    /// A recording `NAME=IMU.csv,REFERENCE.csv` (repeatable); NAME becomes its folder.
+    /// A recording `NAME=IMU.csv,REFERENCE.csv` (repeatable); NAME becomes its folder. Two
+    /// IMUs of one run are two recordings that share the reference file.
     #[arg(long, required = true)]
     pub recording: Vec<String>,
+    /// The reference's time offset of one recording, `NAME=SECONDS` or `NAME=auto`
+    /// (repeatable; each IMU has its own clock): overrides the map's `time_offset_s` for it.
+    #[arg(long)]
+    pub offset: Vec<String>,
     /// `robot` or `auv`: how the dataset is scored (horizontal or 3D errors).
     #[arg(long, value_parser = ["robot", "auv"])]
     pub platform: String,

@@ -83,6 +83,133 @@ pub struct TrajectoryEntry {
     pub duration_s: f64,
     /// Earth model of the simulation (`flat` or `full`).
     pub earth_model: String,
+    /// The IMU's figures for the filters (an imported recording: estimated from its static
+    /// window or taken from the map's preset); a simulated run's are in its `scenario.toml`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub imu_figures: Option<ImuFiguresEntry>,
+    /// What `import` found and did (an imported recording only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub import: Option<ImportFacts>,
+}
+
+/// The IMU figures of a recording, in the units of their names.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ImuFiguresEntry {
+    /// Where the figures come from (the static window and how, or the preset).
+    pub source: String,
+    /// Accelerometer white-noise density (root mean square over the axes) [ug/sqrt(Hz)].
+    pub accel_noise_density_ug_per_rthz: f64,
+    /// Gyro white-noise density (root mean square over the axes) [deg/s/sqrt(Hz)].
+    pub gyro_noise_density_deg_per_s_per_rthz: f64,
+    /// Accelerometer turn-on bias sigma, one axis \[mg\]; absent where neither the log (a
+    /// static window cannot tell a bias from a tilt) nor the preset gives one: a filter then
+    /// keeps its configured initial accelerometer-bias sigma.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub accel_turn_on_bias_mg: Option<f64>,
+    /// Gyro turn-on bias sigma, one axis (after any calibration: what is left) [deg/s].
+    pub gyro_turn_on_bias_deg_per_s: f64,
+    /// Accelerometer white-noise density per sensor axis of the static window [ug/sqrt(Hz)].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub accel_noise_density_per_axis_ug_per_rthz: Option<[f64; 3]>,
+    /// Gyro white-noise density per axis of the static window [deg/s/sqrt(Hz)].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gyro_noise_density_per_axis_deg_per_s_per_rthz: Option<[f64; 3]>,
+}
+
+impl ImuFiguresEntry {
+    /// The figures in SI; an accelerometer turn-on bias the entry does not give is
+    /// `configured_accel_bias` (the filter's own initial sigma) \[m/s^2\].
+    pub fn to_si(&self, configured_accel_bias: f64) -> baselines::ekf::ImuFigures {
+        use nav::units::{MICRO_G, MILLI_G};
+        baselines::ekf::ImuFigures {
+            accel_noise_density: self.accel_noise_density_ug_per_rthz * MICRO_G,
+            gyro_noise_density: self.gyro_noise_density_deg_per_s_per_rthz.to_radians(),
+            accel_turn_on_bias: self
+                .accel_turn_on_bias_mg
+                .map_or(configured_accel_bias, |b| b * MILLI_G),
+            gyro_turn_on_bias: self.gyro_turn_on_bias_deg_per_s.to_radians(),
+        }
+    }
+
+    /// `filter` matched to these figures ([`baselines::ekf::FilterParams::with_imu`]).
+    ///
+    /// # Errors
+    /// A figure out of range (named).
+    pub fn match_filter(
+        &self,
+        filter: baselines::ekf::FilterParams,
+    ) -> baselines::Result<baselines::ekf::FilterParams> {
+        let own = filter.initial_sigma().accel_bias();
+        filter.with_imu(&self.to_si(own))
+    }
+}
+
+/// What `import` found in a recording and did with it, every count and figure in the units of
+/// its name.
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ImportFacts {
+    /// The vendor IMU log.
+    pub imu_log: String,
+    /// The reference log.
+    pub reference_log: String,
+    /// IMU packets with every accelerometer and gyro value exactly zero (dropped).
+    pub zero_packets_dropped: usize,
+    /// IMU rows with a value that is not a finite number (dropped).
+    pub bad_packets_dropped: usize,
+    /// IMU rows whose time repeats or steps back (dropped).
+    pub time_glitch_packets_dropped: usize,
+    /// File lines of the dropped rows (the first 20).
+    pub dropped_lines: Vec<u64>,
+    /// Packets missing from the packet counter's sequence (lost in transmission).
+    pub lost_packets: usize,
+    /// The longest run of lost packets.
+    pub longest_gap_packets: usize,
+    /// The longest interval between kept IMU samples \[s\].
+    pub longest_gap_s: f64,
+    /// The reference's time offset used: reference time + offset = IMU time \[s\].
+    pub time_offset_s: f64,
+    /// The first reference fix on the IMU clock, seconds from the first IMU sample.
+    pub reference_start_s: f64,
+    /// `map` (given in the map or by --offset) or `auto` (found from the data).
+    pub time_offset_source: String,
+    /// Auto alignment: correlation of the IMU yaw rate with the course rate at the offset.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub time_offset_correlation: Option<f64>,
+    /// Auto alignment: the runner-up peak's offset \[s\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub time_offset_runner_up_s: Option<f64>,
+    /// Auto alignment: the runner-up peak's correlation.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub time_offset_runner_up_correlation: Option<f64>,
+    /// Reference rows dropped because they repeat the previous fix (a receiver logged faster
+    /// than it fixes).
+    pub reference_repeats_dropped: usize,
+    /// Reference rows with a value that is not a number or a time that does not increase.
+    pub reference_bad_rows_dropped: usize,
+    /// Reference fixes kept although up to one IMU period outside the IMU log (interpolated at
+    /// the log's first or last epoch).
+    pub reference_fixes_clipped: usize,
+    /// Reference fixes more than one IMU period outside the IMU log (dropped).
+    pub reference_fixes_trimmed: usize,
+    /// The static window on the IMU clock (seconds from the first IMU sample), if found.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub static_window_s: Option<[f64; 2]>,
+    /// The gyro bias removed from every sample (body forward, right, down) [deg/s].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gyro_bias_removed_deg_per_s: Option<[f64; 3]>,
+    /// Which GT fields came from the reference and which were derived, and how.
+    pub gt_derived: String,
+    /// Roll of the derived GT \[deg\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub roll_deg: Option<f64>,
+    /// Pitch of the derived GT \[deg\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pitch_deg: Option<f64>,
+    /// Yaw of the derived GT at its first epoch \[deg\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub initial_yaw_deg: Option<f64>,
 }
 
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]

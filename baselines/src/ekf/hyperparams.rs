@@ -594,6 +594,12 @@ impl EkfNhcParams {
     pub fn zupt(&self) -> Option<ZuptParams> {
         self.zupt
     }
+    /// These parameters with another filter core (e.g. one matched to a recording's IMU by
+    /// [`FilterParams::with_imu`]); the NHC and ZUPT stay.
+    pub fn with_filter(mut self, filter: FilterParams) -> Self {
+        self.filter = filter;
+        self
+    }
 }
 
 impl Default for EkfNhcParams {

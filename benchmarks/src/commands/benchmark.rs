@@ -18,6 +18,54 @@ use std::io::IsTerminal;
 use std::path::Path;
 use std::time::Instant;
 
+/// The methods whose filter is matched to the recording IMU's noise densities and bias sigmas
+/// (`experiments::learned::pidr_ekf_config`): they cannot run without them.
+const NEEDS_IMU_FIGURES: [&str; 2] = [
+    crate::registry::names::PIDR_EKF_ID,
+    crate::registry::names::WINDOW_EKF_ID,
+];
+
+/// One error before any training when a method that needs the IMU's figures would run on a
+/// recording that has none (an imported log with no static window and no `imu.preset`).
+///
+/// # Errors
+/// That case, naming the recordings, the methods and the map key.
+fn check_imu_figures(
+    dataset: &Path,
+    profile: &Profile,
+    methods: &[String],
+    platform: sim::datasets::Platform,
+    train: &[crate::experiments::data::TrajectoryRecord],
+    test: &[crate::experiments::data::TrajectoryRecord],
+) -> Result<()> {
+    let ids: Vec<String> = if methods.is_empty() {
+        profile.methods(platform).to_vec()
+    } else {
+        methods.to_vec()
+    };
+    let needing: Vec<&str> = NEEDS_IMU_FIGURES
+        .iter()
+        .copied()
+        .filter(|id| ids.iter().any(|m| m == id))
+        .collect();
+    let missing: Vec<&str> = train
+        .iter()
+        .chain(test)
+        .filter(|r| r.drift.accel_noise_density <= 0.0 || r.drift.gyro_noise_density <= 0.0)
+        .map(|r| r.name.as_str())
+        .collect();
+    if needing.is_empty() || missing.is_empty() {
+        return Ok(());
+    }
+    anyhow::bail!(
+        "{}: the recording(s) {} have no IMU noise figures, which {} need: import them again with `preset = \"<name or file>\"` in the map's [imu] table (built-in presets: {}), or from a log with a static window; or leave those methods out with --methods",
+        dataset.join(crate::dataset_dir::DATASET_FILE).display(),
+        missing.join(", "),
+        needing.join(", "),
+        sim::presets::names().join(", ")
+    )
+}
+
 /// Runs `benchmark`.
 ///
 /// # Errors
@@ -59,6 +107,14 @@ pub fn run(args: BenchmarkArgs) -> Result<()> {
     )?;
     let train = records_from_dir(&args.dataset, &file, &split.train)?;
     let test = records_from_dir(&args.dataset, &file, &split.test)?;
+    check_imu_figures(
+        &args.dataset,
+        &profile,
+        &args.methods,
+        platform,
+        &train,
+        &test,
+    )?;
     let start = Instant::now();
     let mut study = Study::new(
         profile.clone(),

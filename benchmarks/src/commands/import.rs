@@ -2,7 +2,7 @@
 
 use crate::cli::ImportArgs;
 use crate::dataset_dir::{DatasetFile, SplitEntry, TrajectoryEntry, DATASET_FILE};
-use crate::import::map::ImportMap;
+use crate::import::map::{ImportMap, TimeOffset};
 use crate::output::{OutputDir, Reuse};
 use anyhow::{bail, Context, Result};
 use std::path::{Path, PathBuf};
@@ -33,6 +33,49 @@ fn rate_of(t: &[f64]) -> f64 {
     let mut dt: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
     dt.sort_by(f64::total_cmp);
     dt.get(dt.len() / 2).map_or(0.0, |d| 1.0 / d)
+}
+
+/// One line per recording on stderr: what was dropped, the offset, the static window, the
+/// derived heading.
+fn report(name: &str, rec: &crate::import::Imported) {
+    let f = &rec.facts;
+    let mut parts = vec![format!(
+        "offset {:+.3} s ({}{})",
+        f.time_offset_s,
+        f.time_offset_source,
+        f.time_offset_correlation
+            .map_or(String::new(), |r| format!(", r = {r:.3}"))
+    )];
+    let dropped = f.zero_packets_dropped + f.bad_packets_dropped + f.time_glitch_packets_dropped;
+    if dropped > 0 {
+        parts.push(format!(
+            "{dropped} IMU packet(s) dropped ({} zero, {} not finite, {} time glitch)",
+            f.zero_packets_dropped, f.bad_packets_dropped, f.time_glitch_packets_dropped
+        ));
+    }
+    if f.lost_packets > 0 {
+        parts.push(format!(
+            "{} packet(s) lost (longest gap {} packets)",
+            f.lost_packets, f.longest_gap_packets
+        ));
+    }
+    if f.reference_repeats_dropped + f.reference_fixes_trimmed + f.reference_fixes_clipped > 0 {
+        parts.push(format!(
+            "reference: {} repeated fix(es) dropped, {} fix(es) outside the log trimmed, {} clipped",
+            f.reference_repeats_dropped, f.reference_fixes_trimmed, f.reference_fixes_clipped
+        ));
+    }
+    match f.static_window_s {
+        Some([a, b]) => parts.push(format!("static window {a:.1}..{b:.1} s")),
+        None => parts.push("no static window".into()),
+    }
+    if let Some(y) = f.initial_yaw_deg {
+        parts.push(format!("initial yaw {y:.1} deg"));
+    }
+    if rec.figures.is_none() {
+        parts.push("no IMU figures (set imu.preset in the map)".into());
+    }
+    eprintln!("{name}: {}", parts.join("; "));
 }
 
 /// Runs `import`.
@@ -71,6 +114,29 @@ pub fn run(args: ImportArgs) -> Result<()> {
         Ok(list.to_vec())
     };
     let (train, test) = (pick(&args.train, "--train")?, pick(&args.test, "--test")?);
+    let mut offsets: Vec<(String, TimeOffset)> = Vec::new();
+    for o in &args.offset {
+        let (n, v) = o
+            .split_once('=')
+            .with_context(|| format!("--offset '{o}': expected NAME=SECONDS or NAME=auto"))?;
+        if !names.iter().any(|x| x == n) {
+            bail!(
+                "--offset {o}: no such recording; recordings: {}",
+                names.join(", ")
+            );
+        }
+        if offsets.iter().any(|(x, _)| x == n) {
+            bail!("--offset: recording '{n}' is given twice");
+        }
+        let v = TimeOffset::parse(v).map_err(|e| anyhow::anyhow!("--offset {o}: {e}"))?;
+        offsets.push((n.to_string(), v));
+    }
+    let offset_of = |n: &str| {
+        offsets
+            .iter()
+            .find(|(x, _)| x == n)
+            .map_or(map.reference.time_offset_s, |(_, v)| *v)
+    };
     let mut inputs: Vec<&Path> = vec![&args.map];
     for (_, i, r) in &recordings {
         inputs.push(i);
@@ -80,7 +146,7 @@ pub fn run(args: ImportArgs) -> Result<()> {
     let imported = recordings
         .iter()
         .map(|(n, i, r)| {
-            crate::import::import(&map, &map.derive, i, r)
+            crate::import::import(&map, offset_of(n), i, r)
                 .with_context(|| format!("importing recording {n}"))
         })
         .collect::<Result<Vec<_>>>()?;
@@ -113,7 +179,10 @@ pub fn run(args: ImportArgs) -> Result<()> {
             gt_rate_hz: rate_of(&g),
             duration_s: t.last().copied().unwrap_or(0.0),
             earth_model: if rec.geodetic { "full" } else { "flat" }.into(),
+            imu_figures: rec.figures.clone(),
+            import: Some(rec.facts.clone()),
         });
+        report(name, rec);
     }
     let file = DatasetFile {
         name: args.name.clone(),

@@ -5,26 +5,24 @@ use crate::registry::NavigateInput;
 use anyhow::{bail, Context, Result};
 use nav::{ImuSample, PoseSample};
 
-/// The IMU samples from the first ground-truth epoch on (the navigator starts there), and the
-/// initial state (the first GT sample).
+/// The IMU samples from the first ground-truth fix's epoch on (the navigator starts there),
+/// the GT on the IMU's epochs (a real reference is never on them:
+/// [`baselines::epochs::on_imu_epochs`]) and the initial state (the first fix, interpolated at
+/// its epoch).
 ///
 /// # Errors
-/// No IMU sample at or after the first GT epoch.
-pub fn align_start(imu: &[ImuSample], gt: &[PoseSample]) -> Result<(Vec<ImuSample>, PoseSample)> {
-    let Some(first) = gt.first() else {
+/// An empty GT, or one with no IMU epoch inside its span.
+pub fn align_start(
+    imu: &[ImuSample],
+    gt: &[PoseSample],
+) -> Result<(Vec<ImuSample>, Vec<PoseSample>, PoseSample)> {
+    if gt.is_empty() {
         bail!("the ground-truth file has no samples");
-    };
-    let tol = 1e-9 * first.t.abs().max(1.0);
-    let start = imu.partition_point(|s| s.t < first.t - tol);
-    if start >= imu.len() {
-        bail!(
-            "no IMU sample at or after the first ground-truth epoch t = {} s",
-            first.t
-        );
     }
-    let mut initial = *first;
-    initial.t = imu[start].t;
-    Ok((imu[start..].to_vec(), initial))
+    let t: Vec<f64> = imu.iter().map(|s| s.t).collect();
+    let on = baselines::epochs::on_imu_epochs(&t, gt)?;
+    let initial = on.reference[0];
+    Ok((imu[on.first..].to_vec(), on.reference, initial))
 }
 
 /// Runs `navigate`.
@@ -49,7 +47,8 @@ pub fn run(args: NavigateArgs) -> Result<()> {
         .with_context(|| format!("reading IMU {}", imu_path.display()))?;
     let gt = sim::io::read_poses(gt_path)
         .with_context(|| format!("reading ground truth {}", gt_path.display()))?;
-    let (imu, initial) = align_start(&imu, &gt)?;
+    let (imu, gt, initial) = align_start(&imu, &gt)
+        .with_context(|| format!("{} against {}", gt_path.display(), imu_path.display()))?;
     let config_text = match &args.config {
         Some(p) => Some(
             std::fs::read_to_string(p)

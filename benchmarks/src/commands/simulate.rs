@@ -165,6 +165,8 @@ fn write_dataset(
                 "flat"
             }
             .into(),
+            imu_figures: None,
+            import: None,
         });
     }
     let file = crate::dataset_dir::DatasetFile {

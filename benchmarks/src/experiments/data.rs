@@ -32,8 +32,13 @@ pub struct TrajectoryRecord {
     pub plane: ErrorPlane,
     /// Whether the scenario uses the full Earth model.
     pub full_earth: bool,
-    /// Error magnitudes of the recording IMU, for the closed-form drift reference.
+    /// Error magnitudes of the recording IMU, for the closed-form drift reference (and the
+    /// filters' and MoRPI's noise figures).
     pub drift: baselines::drift::DriftInputs,
+    /// The figures a recording's dataset entry gives its IMU (an imported recording: from
+    /// its static window or the map's preset); every EKF method is matched to them. `None`
+    /// for simulated data, whose filters keep their configured figures.
+    pub imu_figures: Option<crate::dataset_dir::ImuFiguresEntry>,
 }
 
 impl TrajectoryRecord {
@@ -111,6 +116,7 @@ pub fn records_of(
                 plane,
                 full_earth,
                 drift: drift_inputs(&cfg.model, scenario, d, duration),
+                imu_figures: None,
             })
         })
         .collect()

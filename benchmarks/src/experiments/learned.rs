@@ -178,6 +178,11 @@ pub fn pidr_ekf_config(
         baselines::ins::MechanizationKind::Flat
     };
     let d = &rec.drift;
+    if let Some(f) = &rec.imu_figures {
+        // a recording's own figures (imported): what they do not give stays configured
+        let filter = f.match_filter(section.filter().with_mechanization(mechanization))?;
+        return Ok(section.with_filter(filter));
+    }
     let filter = section
         .filter()
         .with_mechanization(mechanization)

@@ -211,9 +211,15 @@ pub fn run_baseline(
 /// # Errors
 /// Navigation or evaluation failures, naming the trajectory.
 pub fn run_ekf_nhc(config: &BaselinesConfig, rec: &TrajectoryRecord) -> Result<Evaluation> {
-    let Baseline::EkfNhc(mut filter) = config.baseline(Method::EkfNhc, None)? else {
-        anyhow::bail!("the EKF-NHC configuration did not build an EKF-NHC");
+    // a recording's own IMU figures (an imported log) replace the configured noise and bias
+    let params = match &rec.imu_figures {
+        Some(f) => {
+            let p = config.ekf_nhc();
+            p.with_filter(f.match_filter(p.filter())?)
+        }
+        None => config.ekf_nhc(),
     };
+    let mut filter = baselines::ekf::EkfNhc::new(params);
     let index = reference_index(&rec.imu, &rec.truth_at_gt);
     let mut nees = Vec::new();
     let est = filter
