@@ -25,7 +25,9 @@ pub enum Command {
     Evaluate(EvaluateArgs),
     /// Convert a trajectory CSV to another format (TUM).
     Export(ExportArgs),
-    /// Train PiDR or MoRPI-PINN on a dataset.
+    /// Fit a method on a dataset: train a network (PiDR, MoRPI-PINN, PiDR-EKF's PiDR, the
+    /// windowed network of PiDR-window-EKF), fit MoRPI-A's or MoRPI-G's gain, or store a floor's
+    /// training GT (train-mean, motion-prior).
     Train(TrainArgs),
     /// Reproduce the paper's study end to end and write a report directory.
     Reproduce(ReproduceArgs),
@@ -84,9 +86,8 @@ pub struct BenchmarkArgs {
     /// same layout).
     #[arg(long)]
     pub dataset: PathBuf,
-    /// Comma-separated method ids: ins, morpi-a, morpi-g, ekf-nhc, morpi-pinn, pidr, pidr-ekf
-    /// (default: all; the floors always run).
-    #[arg(long, value_delimiter = ',')]
+    /// Method ids (see `benchmark --help`).
+    #[arg(long, value_delimiter = ',', help = crate::registry::methods_help())]
     pub methods: Vec<String>,
     /// Split name in `dataset.toml` (default: the first).
     #[arg(long)]
@@ -223,9 +224,8 @@ pub struct ExportArgs {
 /// Arguments of `train`.
 #[derive(Debug, Args)]
 pub struct TrainArgs {
-    /// The method: a network (pidr, morpi-pinn; pidr-ekf trains its PiDR network), a MoRPI
-    /// gain (morpi-a, morpi-g), or the training GT of a floor (train-mean, motion-prior).
-    #[arg(long, value_parser = crate::registry::id_parser(|m| m.fit != crate::registry::Fit::Nothing))]
+    /// The method (see `train --help`).
+    #[arg(long, help = crate::registry::train_help(), value_parser = crate::registry::id_parser(|m| m.fit != crate::registry::Fit::Nothing))]
     pub method: String,
     /// Built-in dataset name (rosbot, rosbot-reruns, auv, auv-template, or one of them with -vib), a dataset folder
     /// written by `simulate --dataset` (with `dataset.toml`; --train names trajectories), or a

@@ -28,6 +28,28 @@ fn parse_recording(s: &str) -> Result<(String, PathBuf, PathBuf)> {
     Ok((name.into(), PathBuf::from(imu), PathBuf::from(reference)))
 }
 
+/// The split of `--train`/`--test` (named `imported`), and with three recordings or more one
+/// leave-one-out split per recording (`loo-NAME`: trained on all the others, scored on it), for
+/// `benchmark --split`. Recordings of one run (several IMUs) are not grouped: leave them out
+/// together by a split of your own.
+fn splits(names: &[String], train: Vec<String>, test: Vec<String>) -> Vec<SplitEntry> {
+    let mut out = vec![SplitEntry {
+        name: "imported".into(),
+        train,
+        test,
+    }];
+    if names.len() >= 3 {
+        for n in names {
+            out.push(SplitEntry {
+                name: format!("loo-{n}"),
+                train: names.iter().filter(|x| *x != n).cloned().collect(),
+                test: vec![n.clone()],
+            });
+        }
+    }
+    out
+}
+
 /// The median sample interval's rate \[Hz\].
 fn rate_of(t: &[f64]) -> f64 {
     let mut dt: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
@@ -193,11 +215,7 @@ pub fn run(args: ImportArgs) -> Result<()> {
         ),
         run: 0,
         trajectories: entries,
-        splits: vec![SplitEntry {
-            name: "imported".into(),
-            train,
-            test,
-        }],
+        splits: splits(&names, train, test),
     };
     file.platform()?;
     sim::io::atomic::write_file(

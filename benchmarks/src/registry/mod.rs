@@ -200,6 +200,41 @@ pub fn builtin_ids() -> Vec<&'static str> {
     BUILTIN.iter().map(|m| m.id).collect()
 }
 
+/// The help of `benchmark --methods`: every built-in id, the non-floors and floors apart.
+pub fn methods_help() -> String {
+    let of = |floor: bool| -> Vec<&str> {
+        BUILTIN
+            .iter()
+            .filter(|m| (m.kind == Kind::Floor) == floor)
+            .map(|m| m.id)
+            .collect()
+    };
+    format!(
+        "Comma-separated method ids: {} (default: those of the profile's tables for the dataset's platform; the floors {} always run; a profile's outside methods are ids too)",
+        of(false).join(", "),
+        of(true).join(", ")
+    )
+}
+
+/// The help of `train --method`: what `train` fits for each id.
+pub fn train_help() -> String {
+    let with = |f: fn(&Fit) -> bool| -> String {
+        BUILTIN
+            .iter()
+            .filter(|m| f(&m.fit))
+            .map(|m| m.id)
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    format!(
+        "The method: a network ({}; pidr-ekf trains its PiDR network), the windowed network ({}), a MoRPI gain ({}), or the training GT of a floor ({})",
+        with(|f| matches!(f, Fit::Network(_))),
+        with(|f| matches!(f, Fit::Window)),
+        with(|f| matches!(f, Fit::MorpiGain(_))),
+        with(|f| matches!(f, Fit::FloorGt)),
+    )
+}
+
 /// The display names of the floors, in table order.
 pub fn floor_names() -> Vec<&'static str> {
     BUILTIN
