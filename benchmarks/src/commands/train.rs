@@ -79,7 +79,10 @@ fn from_dir(dir: &Path, train: &[String]) -> Result<Vec<TrajectoryData>> {
         .map(|n| {
             let p = dir.join(format!("imu-{n}.csv"));
             let imu = sim::io::read_imu(&p).with_context(|| format!("reading {}", p.display()))?;
-            Ok(TrajectoryData::new(n.clone(), imu, gt.clone())?)
+            // a real reference is off the IMU's epochs: put it onto them
+            let (imu, gt) = crate::experiments::disk::on_imu_epochs(&imu, &gt)
+                .with_context(|| format!("{} against {}", gt_path.display(), p.display()))?;
+            Ok(TrajectoryData::new(n.clone(), imu, gt)?)
         })
         .collect()
 }

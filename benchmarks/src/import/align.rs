@@ -362,13 +362,15 @@ mod tests {
         let (mut psi, mut n, mut e) = (0.0, 0.0, 0.0);
         let mut path = Vec::new();
         for (k, &ti) in imu_t.iter().enumerate() {
+            // the position at ti, before the step from ti to the next sample
+            if k % 10 == 0 && (10.0..=50.0).contains(&ti) {
+                path.push((ti - lag, Vec3::<Nav>::new(n, e, 0.0)));
+            }
             if ti > 10.0 {
+                // the heading over [ti, ti + 1/fs] is that at its midpoint
                 psi += yaw[k] / fs;
                 n += psi.cos() / fs;
                 e += psi.sin() / fs;
-            }
-            if k % 10 == 0 && ti >= 10.0 && ti <= 50.0 {
-                path.push((ti - lag, Vec3::<Nav>::new(n, e, 0.0)));
             }
         }
         let t: Vec<f64> = path.iter().map(|x| x.0).collect();
