@@ -38,8 +38,7 @@ pub enum Error {
     /// navigate it (a plain circle or straight line, or peaks no larger than the noise).
     #[error(
         "no periodic peaks in {signal}: none stands out by the configured prominence {configured} \
-         and {noise_sigmas} times the signal's white-noise sigma {sigma:.3e}, so MoRPI has no \
-         segment to navigate"
+         and {noise_sigmas} times {noise}, so MoRPI has no segment to navigate"
     )]
     NoPeriodicMotion {
         /// The signal (`f_y [m/s^2]`, `w_z [rad/s]`).
@@ -48,8 +47,8 @@ pub enum Error {
         configured: f64,
         /// The noise multiple in force.
         noise_sigmas: f64,
-        /// The estimated white-noise sigma of the signal.
-        sigma: f64,
+        /// The noise sigma of the guard and its source (`morpi::NoiseFloor`'s description).
+        noise: String,
     },
     /// Bias calibration was required but the leading window is not stationary.
     #[error(

@@ -10,6 +10,18 @@
 //! | FDE | ATE at the last epoch |
 //! | TDE [%] | PRMSE / D * 100, D = ground-truth path length |
 //!
+//! Beside them, two figures of the inertial-odometry literature, so that a table can be read
+//! against RoNIN-, TLIO- and AI-IMU-style papers (not the PiDR paper's):
+//!
+//! | metric | definition |
+//! |---|---|
+//! | Drift [%] | FDE / D * 100: the final position error per distance travelled |
+//! | RTE | relative trajectory error over windows of Delta seconds ([`relative_trajectory_error`]) |
+//!
+//! Drift is not TDE: TDE divides the RMS error over the whole run by D, Drift the error at the
+//! end. Neither is KITTI's t_rel (AI-IMU's figure: the mean relative translation error over
+//! sub-paths of 100-800 m, in % of their length), which needs sub-paths of hundreds of metres.
+//!
 //! The norm is horizontal (north, east) for the ground robot and 3D for the AUV
 //! ([`ErrorPlane`]); D is measured in the same plane. Pass D explicitly when the ground truth
 //! is noisy: the polyline through noisy samples is longer than the path (each step of length
@@ -56,6 +68,67 @@ impl ErrorPlane {
             ErrorPlane::Spatial => d.norm(),
         }
     }
+
+    /// The component of a position difference in this plane (down zeroed for
+    /// [`ErrorPlane::Horizontal`]).
+    pub fn project(&self, d: &Vec3<Nav>) -> Vec3<Nav> {
+        match self {
+            ErrorPlane::Horizontal => Vec3::new(d.x(), d.y(), 0.0),
+            ErrorPlane::Spatial => *d,
+        }
+    }
+}
+
+/// RoNIN's window of the relative trajectory error: one minute \[s\].
+pub const RTE_WINDOW_S: f64 = 60.0;
+
+/// The relative trajectory error (RTE) of an error series over windows of `window_s` seconds
+/// \[m\]; `None` for fewer than two epochs.
+///
+/// Definition (RoNIN: S. Herath, H. Yan and Y. Furukawa, "RoNIN: Robust Neural Inertial
+/// Navigation in the Wild", ICRA 2020, the evaluation section's metric definitions, in words
+/// there, and `compute_ate_rte` of its released code): with e_i = p_hat(t_i) - p(t_i) the
+/// position error at epoch i in the evaluation plane, and for each epoch i the first epoch
+/// j(i) with t_j >= t_i + Delta,
+///
+/// RTE = sqrt( mean_i norm(e_j(i) - e_i)^2 )
+///
+/// over every i that has such a j: the RMS over windows starting at every epoch of the drift
+/// accumulated inside the window, the window's start aligned (an error carried into the window
+/// does not count). On evenly spaced epochs every window is exactly Delta long.
+///
+/// **A run shorter than Delta** (t_N - t_1 < Delta, no whole window) is scaled as RoNIN does:
+/// the drift over the whole run, scaled to the window, norm(e_N - e_1) Delta / (t_N - t_1).
+/// RoNIN scales by (samples per Delta) / N instead of Delta / (t_N - t_1): the same up to one
+/// sample period in the duration (0.2 % for a 46 s run at 10 Hz).
+///
+/// **Norm.** The Euclidean norm of the plane, as our ATE. RoNIN's released code averages the
+/// squared error over the axes too (`np.mean(err ** 2)`), so its ATE and RTE are ours divided
+/// by sqrt(2) on the horizontal plane (sqrt(3) in 3D): divide before comparing with its tables.
+pub fn relative_trajectory_error(errors: &[(f64, Vec3<Nav>)], window_s: f64) -> Option<f64> {
+    let (first, last) = (errors.first()?, errors.last()?);
+    if errors.len() < 2 {
+        return None;
+    }
+    let duration = last.0 - first.0;
+    if duration < window_s - tolerance(window_s) {
+        return Some((last.1 - first.1).norm() * window_s / duration);
+    }
+    let (mut sum, mut count, mut j) = (0.0, 0usize, 0usize);
+    for (i, (t, e)) in errors.iter().enumerate() {
+        let end = t + window_s;
+        j = j.max(i + 1);
+        while j < errors.len() && errors[j].0 < end - tolerance(end) {
+            j += 1;
+        }
+        let Some(&(_, e_end)) = errors.get(j) else {
+            break;
+        };
+        let drift = e_end - *e;
+        sum += drift.dot(&drift);
+        count += 1;
+    }
+    Some((sum / count as f64).sqrt())
 }
 
 /// The paper's metrics of one trajectory, with the per-epoch error series for plots.
@@ -69,13 +142,36 @@ pub struct TrajectoryMetrics {
     pub fde: f64,
     /// Total distance error PRMSE / D * 100 [%] (by definition; see the module doc).
     pub tde_pct: f64,
+    /// Final drift FDE / D * 100 [%] (see the module doc).
+    pub drift_pct: f64,
+    /// Relative trajectory error over windows of [`Self::rte_window_s`] \[m\]
+    /// ([`relative_trajectory_error`]); `None` with fewer than two evaluated epochs.
+    pub rte: Option<f64>,
+    /// The RTE window Delta \[s\] ([`RTE_WINDOW_S`] unless [`Self::with_rte_window`] set another).
+    pub rte_window_s: f64,
     /// Ground-truth path length D \[m\].
     pub path_length: f64,
     /// (t_i \[s\], ATE_i \[m\]) at every evaluated epoch.
     pub series: Vec<(f64, f64)>,
+    /// (t_i \[s\], e_i \[m\]): the error vectors in the evaluation plane
+    /// ([`ErrorPlane::project`]) at the same epochs.
+    pub errors: Vec<(f64, Vec3<Nav>)>,
     /// Fraction of the reference epochs that were evaluated (1 unless
     /// [`Coverage::AllowPartial`] scored a partial estimate).
     pub coverage: f64,
+}
+
+impl TrajectoryMetrics {
+    /// The same metrics with the RTE over windows of `window_s` seconds.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for a window that is not finite and positive.
+    pub fn with_rte_window(mut self, window_s: f64) -> Result<Self> {
+        let window_s = nav::validate::positive("rte_window_s", window_s)?;
+        self.rte = relative_trajectory_error(&self.errors, window_s);
+        self.rte_window_s = window_s;
+        Ok(self)
+    }
 }
 
 /// What to do with an estimate that does not span the reference.
@@ -203,12 +299,25 @@ pub fn interpolate_position(traj: &[PoseSample], t: f64) -> Option<Vec3<Nav>> {
     Some(a.p_n + (b.p_n - a.p_n) * s)
 }
 
-/// The metrics from an error series and a path length.
+/// The metrics from a series of error vectors (t_i, e_i) in `plane` and a path length; the
+/// RTE over [`RTE_WINDOW_S`].
 ///
 /// # Errors
 /// [`Error::TimeSeries`] for an empty series; [`Error::InvalidParameter`] for a path length that
-/// is not positive and finite.
-pub fn metrics_from_errors(series: Vec<(f64, f64)>, path_length: f64) -> Result<TrajectoryMetrics> {
+/// is not positive and finite; [`Error::NonFinite`] for a non-finite error.
+pub fn metrics_from_errors(
+    errors: Vec<(f64, Vec3<Nav>)>,
+    plane: ErrorPlane,
+    path_length: f64,
+) -> Result<TrajectoryMetrics> {
+    let errors: Vec<(f64, Vec3<Nav>)> = errors
+        .into_iter()
+        .map(|(t, e)| (t, plane.project(&e)))
+        .collect();
+    let series = errors
+        .iter()
+        .map(|(t, e)| Ok((*t, finite(plane.norm(e), *t)?)))
+        .collect::<Result<Vec<(f64, f64)>>>()?;
     let Some(&(_, fde)) = series.last() else {
         return Err(Error::TimeSeries {
             what: "error series".into(),
@@ -230,8 +339,12 @@ pub fn metrics_from_errors(series: Vec<(f64, f64)>, path_length: f64) -> Result<
         mate,
         fde,
         tde_pct: prmse / path_length * 100.0,
+        drift_pct: fde / path_length * 100.0,
+        rte: relative_trajectory_error(&errors, RTE_WINDOW_S),
+        rte_window_s: RTE_WINDOW_S,
         path_length,
         series,
+        errors,
         coverage: 1.0,
     })
 }
@@ -287,7 +400,7 @@ pub fn evaluate_covered(
             gap_to_s: to,
         });
     }
-    let mut series = Vec::with_capacity(truth.len());
+    let mut errors = Vec::with_capacity(truth.len());
     for gt in truth {
         let p = if spans {
             // reference epochs in the end margin take the estimate's end value
@@ -296,12 +409,12 @@ pub fn evaluate_covered(
             interpolate_position(estimate, gt.t)
         };
         if let Some(p) = p {
-            series.push((gt.t, finite(plane.norm(&(p - gt.p_n)), gt.t)?));
+            errors.push((gt.t, p - gt.p_n));
         }
     }
-    let scored = series.len() as f64 / truth.len() as f64;
+    let scored = errors.len() as f64 / truth.len() as f64;
     let d = path_length.unwrap_or_else(|| polyline_length(truth, plane));
-    let mut m = metrics_from_errors(series, d)?;
+    let mut m = metrics_from_errors(errors, plane, d)?;
     m.coverage = scored;
     Ok(m)
 }
@@ -320,14 +433,14 @@ pub fn evaluate_at_estimate_epochs(
 ) -> Result<TrajectoryMetrics> {
     check_series("estimate", estimate)?;
     check_series("truth", truth)?;
-    let mut series = Vec::with_capacity(estimate.len());
+    let mut errors = Vec::with_capacity(estimate.len());
     for est in estimate {
         if let Some(p) = interpolate_position(truth, est.t) {
-            series.push((est.t, finite(plane.norm(&(est.p_n - p)), est.t)?));
+            errors.push((est.t, est.p_n - p));
         }
     }
     let d = path_length.unwrap_or_else(|| polyline_length(truth, plane));
-    metrics_from_errors(series, d)
+    metrics_from_errors(errors, plane, d)
 }
 
 fn finite(x: f64, t: f64) -> Result<f64> {
@@ -379,6 +492,70 @@ mod tests {
         assert!((m.tde_pct - 3.6f64.sqrt() / 4.0 * 100.0).abs() < 1e-10);
         assert_eq!(m.series.len(), 5);
         assert_eq!(m.series[2], (2.0, 2.0));
+    }
+
+    #[test]
+    fn drift_is_the_final_error_per_distance() {
+        let (est, truth) = hand_case();
+        let m = evaluate_at_truth_epochs(&est, &truth, ErrorPlane::Horizontal, None).unwrap();
+        // FDE 3 m over D 4 m
+        assert!((m.drift_pct - 75.0).abs() < 1e-12);
+    }
+
+    fn errs(e: &[(f64, f64)]) -> Vec<(f64, Vec3<Nav>)> {
+        e.iter()
+            .enumerate()
+            .map(|(k, &(n, east))| (k as f64, Vec3::new(n, east, 0.0)))
+            .collect()
+    }
+
+    #[test]
+    fn rte_is_the_rms_of_the_drift_over_each_window() {
+        // 1 s epochs, errors (0,0) (1,0) (1,1) (3,1) (3,3); windows of 2 s: (0,2) drift (1,1),
+        // (1,3) drift (2,1), (2,4) drift (2,2): squares 2, 5, 8, mean 5
+        let e = errs(&[(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (3.0, 1.0), (3.0, 3.0)]);
+        let rte = relative_trajectory_error(&e, 2.0).unwrap();
+        assert!((rte - 5f64.sqrt()).abs() < 1e-12, "{rte}");
+        // a window of the whole run: the one drift (3,3)
+        let rte = relative_trajectory_error(&e, 4.0).unwrap();
+        assert!((rte - 18f64.sqrt()).abs() < 1e-12, "{rte}");
+        // a window between epochs ends at the next epoch: 1.5 s -> the 2 s windows
+        let rte = relative_trajectory_error(&e, 1.5).unwrap();
+        assert!((rte - 5f64.sqrt()).abs() < 1e-12, "{rte}");
+        // a constant error (an initial offset carried along) has no relative error
+        let c = errs(&[(2.0, -1.0); 5]);
+        assert_eq!(relative_trajectory_error(&c, 2.0), Some(0.0));
+        assert_eq!(relative_trajectory_error(&e[..1], 2.0), None);
+    }
+
+    #[test]
+    fn rte_of_a_run_shorter_than_the_window_is_scaled_to_the_window() {
+        // 4 s run, 10 s window: drift (3,3) over 4 s, scaled by 10 / 4
+        let e = errs(&[(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (3.0, 1.0), (3.0, 3.0)]);
+        let rte = relative_trajectory_error(&e, 10.0).unwrap();
+        assert!((rte - 18f64.sqrt() * 2.5).abs() < 1e-12, "{rte}");
+    }
+
+    #[test]
+    fn rte_in_the_metrics_uses_the_plane_and_the_window_setting() {
+        // the hand case: horizontal errors (east) 0, 1, 2, 2, 3 and 5 m down; the 4 s run is
+        // shorter than RoNIN's 60 s: drift 3 m east over 4 s, scaled by 60 / 4 = 45 m
+        let (est, truth) = hand_case();
+        let m = evaluate_at_truth_epochs(&est, &truth, ErrorPlane::Horizontal, None).unwrap();
+        assert_eq!(m.rte_window_s, RTE_WINDOW_S);
+        assert!((m.rte.unwrap() - 45.0).abs() < 1e-12);
+        assert_eq!(m.errors[4].1.z(), 0.0);
+        // 1 s windows: drifts 1, 1, 0, 1: mean square 3/4 (the constant 5 m down is aligned
+        // away in 3D too)
+        let m = m.with_rte_window(1.0).unwrap();
+        assert!((m.rte.unwrap() - 0.75f64.sqrt()).abs() < 1e-12);
+        let s = evaluate_at_truth_epochs(&est, &truth, ErrorPlane::Spatial, None)
+            .unwrap()
+            .with_rte_window(1.0)
+            .unwrap();
+        assert!((s.rte.unwrap() - 0.75f64.sqrt()).abs() < 1e-12);
+        let err = s.with_rte_window(0.0).unwrap_err().to_string();
+        assert!(err.contains("rte_window_s"), "{err}");
     }
 
     #[test]

@@ -16,13 +16,14 @@
 //! 0.1 deg/s per axis. That is an uncalibrated consumer IMU, as MoRPI targets, and still 10x
 //! below the raw DOT gyro bias of about 1 deg/s seen on real data (docs/physics.md section 2).
 //! A fixed unit makes the INS comparison deterministic; a per-run draw would let a lucky small
-//! bias decide it.
+//! bias decide it. MoRPI's guard against noise strides takes the preset's white-noise density
+//! (as the study does from each record's IMU figures).
 
 use baselines::ins::{Ins2d, Ins2dParams};
 use baselines::metrics::{
     evaluate_at_estimate_epochs, evaluate_at_truth_epochs, polyline_length, ErrorPlane,
 };
-use baselines::morpi::{Morpi, MorpiCalibration, MorpiParams, MorpiVariant};
+use baselines::morpi::{Morpi, MorpiCalibration, MorpiParams, MorpiVariant, TrainingRun};
 use nav::{ImuSample, Navigator, PoseSample};
 use sim::datasets;
 use sim::trajectory::{SegmentSpec, TrajectorySpec};
@@ -41,6 +42,18 @@ struct Run {
     imu: Vec<ImuSample>,
     truth: Vec<PoseSample>,
     length: f64,
+    /// White-noise density of the accelerometer [m/s^2/sqrt(Hz)] and gyro [rad/s/sqrt(Hz)].
+    densities: (f64, f64),
+}
+
+impl Run {
+    /// The density of the axis `variant` segments.
+    fn density(&self, variant: MorpiVariant) -> Option<f64> {
+        Some(match variant {
+            MorpiVariant::Accel => self.densities.0,
+            MorpiVariant::Gyro => self.densities.1,
+        })
+    }
 }
 
 /// The speed that keeps the variant's relation for period `t` and amplitude `a`.
@@ -76,10 +89,12 @@ fn simulate(seed: u64, period: f64, amplitude: f64, speed: f64) -> Run {
     let scenario = sim::Scenario::from_spec(&spec, "morpi test").unwrap();
     let out = sim::simulate(&scenario, 0).unwrap();
     let truth = out.imu_truth(0).unwrap();
+    let model = &scenario.imus()[0].model;
     Run {
         length: polyline_length(&truth, ErrorPlane::Horizontal),
         imu: out.imus[0].rates.clone(),
         truth,
+        densities: (model.accel().noise_density(), model.gyro().noise_density()),
     }
 }
 
@@ -90,9 +105,13 @@ fn check_variant(variant: MorpiVariant) {
         .iter()
         .map(|&s| simulate(s, t0, a0, v0))
         .collect();
-    let pairs: Vec<(&[ImuSample], f64)> = training
+    let pairs: Vec<TrainingRun> = training
         .iter()
-        .map(|r| (r.imu.as_slice(), r.length))
+        .map(|r| TrainingRun {
+            imu: &r.imu,
+            path_length_m: r.length,
+            noise_density: r.density(variant),
+        })
         .collect();
     let cal = MorpiCalibration::fit_with_lengths(&params, &pairs).unwrap();
     println!(
@@ -104,7 +123,9 @@ fn check_variant(variant: MorpiVariant) {
     for (&seed, &(t, a)) in TEST_SEEDS.iter().zip(HELD_OUT.iter()) {
         let v = speed_on_relation(variant, t, a);
         let run = simulate(seed, t, a, v);
-        let mut morpi = Morpi::new(params, cal.gain).unwrap();
+        let mut morpi = Morpi::new(params, cal.gain)
+            .unwrap()
+            .with_sensor_density(run.density(variant));
         morpi.navigate(&run.imu, &run.truth[0]).unwrap();
         let distance: f64 = morpi.segments().iter().map(|s| s.length).sum();
         let rel = distance / run.length - 1.0;
@@ -160,9 +181,18 @@ fn morpi_finds_no_strides_on_a_plain_circle() {
     let out = sim::simulate(&sc, 0).unwrap();
     for variant in [MorpiVariant::Accel, MorpiVariant::Gyro] {
         // every IMU of the circle (three mounting points): no peak stands out, so MoRPI refuses
-        // the run instead of scoring a meaningless distance
-        for imu in &out.imus {
-            let r = baselines::morpi::segments(&MorpiParams::defaults(variant), &imu.rates);
+        // the run instead of scoring a meaningless distance (with the sensor's noise figure,
+        // as the study runs it)
+        for (imu, cfg) in out.imus.iter().zip(sc.imus()) {
+            let density = match variant {
+                MorpiVariant::Accel => cfg.model.accel().noise_density(),
+                MorpiVariant::Gyro => cfg.model.gyro().noise_density(),
+            };
+            let r = baselines::morpi::segments(
+                &MorpiParams::defaults(variant),
+                &imu.rates,
+                Some(density),
+            );
             assert!(
                 matches!(r, Err(baselines::Error::NoPeriodicMotion { .. })),
                 "{} on {}: {:?} segments",

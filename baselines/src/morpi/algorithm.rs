@@ -13,6 +13,7 @@
 
 use super::heading::{integrate_attitude, yaw_series, SegmentHeading};
 use super::hyperparams::MorpiParams;
+use super::noise::{NoiseFloor, NOISE_PROMINENCE_SIGMAS};
 use super::peaks::find_peaks;
 use crate::error::{Error, Result};
 use nav::validate;
@@ -60,46 +61,61 @@ pub fn sample_rate(imu: &[ImuSample]) -> Result<f64> {
     Ok(1.0 / validate::positive("IMU sample interval [s]", *median)?)
 }
 
-/// A peak must stand out from the signal by this many white-noise sigmas. White noise alone
-/// makes local maxima whose prominence reaches the range of the noise between higher peaks:
-/// about 2 sqrt(2 ln n) sigma for n samples, 9.1 sigma for a 5-minute run at 120 Hz; 12 keeps
-/// a straight or static run free of segments at any noise level (tested), while a swing of the
-/// robot's snake (about 1 rad/s, 0.9 m/s^2) stands 100 and 10 sigmas above the Xsens DOT's noise.
-pub const NOISE_PROMINENCE_SIGMAS: f64 = 12.0;
-
-/// The white-noise sigma of a signal from its first differences (white noise of sigma gives
-/// differences of sigma sqrt(2); the median absolute deviation / 0.6745 ignores the smooth
-/// motion and the rare peaks).
-pub fn white_noise_sigma(signal: &[f64]) -> f64 {
-    if signal.len() < 3 {
-        return 0.0;
-    }
-    let d: Vec<f64> = signal.windows(2).map(|w| w[1] - w[0]).collect();
-    crate::robust::mad_sigma(d) / std::f64::consts::SQRT_2
+/// The noise floor of the guard on `imu` for `params`: the configured noise density
+/// (`params.noise_density()`), else `sensor_density` (the dataset's IMU figure for the
+/// variant's axis), else estimated from the quietest window ([`NoiseFloor::of`]).
+///
+/// # Errors
+/// Fewer than two samples or a bad sample interval.
+pub fn noise_floor(
+    params: &MorpiParams,
+    imu: &[ImuSample],
+    sensor_density: Option<f64>,
+) -> Result<NoiseFloor> {
+    let fs = sample_rate(imu)?;
+    let signal: Vec<f64> = imu.iter().map(|s| params.variant().signal(s)).collect();
+    let times: Vec<f64> = imu.iter().map(|s| s.t).collect();
+    Ok(NoiseFloor::of(
+        params.noise_density().or(sensor_density),
+        &signal,
+        &times,
+        fs,
+    ))
 }
 
 /// The segments of an IMU stream under `params` (peaks of the variant's signal, with the first
 /// and last samples as outer bounds). A peak must have the configured prominence and
-/// [`NOISE_PROMINENCE_SIGMAS`] times the signal's white-noise sigma, so that noise cannot make
-/// strides.
+/// [`NOISE_PROMINENCE_SIGMAS`] times the sensor's white-noise sigma ([`noise_floor`]: the
+/// configured density, else `sensor_density` [unit/sqrt(Hz)], else the quietest window's
+/// estimate), so that noise cannot make strides.
 ///
 /// # Errors
 /// Invalid IMU input ([`nav::navigator::validate_imu`]), fewer than two samples, or
 /// [`Error::NoPeriodicMotion`] when no peak stands out (MoRPI cannot navigate the run).
-pub fn segments(params: &MorpiParams, imu: &[ImuSample]) -> Result<Vec<SegmentBounds>> {
+pub fn segments(
+    params: &MorpiParams,
+    imu: &[ImuSample],
+    sensor_density: Option<f64>,
+) -> Result<Vec<SegmentBounds>> {
     nav::navigator::validate_imu(imu)?;
     let fs = sample_rate(imu)?;
     let signal: Vec<f64> = imu.iter().map(|s| params.variant().signal(s)).collect();
-    let sigma = white_noise_sigma(&signal);
+    let times: Vec<f64> = imu.iter().map(|s| s.t).collect();
+    let floor = NoiseFloor::of(
+        params.noise_density().or(sensor_density),
+        &signal,
+        &times,
+        fs,
+    );
     let mut criteria = params.criteria(fs);
-    criteria.min_prominence = Some(params.min_prominence().max(NOISE_PROMINENCE_SIGMAS * sigma));
+    criteria.min_prominence = Some(params.min_prominence().max(floor.guard()));
     let peaks = find_peaks(&signal, &criteria);
     if peaks.is_empty() {
         return Err(Error::NoPeriodicMotion {
             signal: params.variant().signal_name().into(),
             configured: params.min_prominence(),
             noise_sigmas: NOISE_PROMINENCE_SIGMAS,
-            sigma,
+            noise: floor.to_string(),
         });
     }
     let mut bounds = Vec::with_capacity(peaks.len() + 2);
@@ -141,6 +157,7 @@ pub struct MorpiSolution {
 pub struct Morpi {
     params: MorpiParams,
     gain: f64,
+    sensor_density: Option<f64>,
     last_segments: Vec<MorpiSegment>,
     last_ends: Trajectory,
 }
@@ -155,6 +172,7 @@ impl Morpi {
         Ok(Self {
             params,
             gain,
+            sensor_density: None,
             last_segments: Vec::new(),
             last_ends: Vec::new(),
         })
@@ -166,6 +184,20 @@ impl Morpi {
     /// [`Error::InvalidParameter`] naming `morpi-?.gain` when it is absent.
     pub fn from_params(params: MorpiParams) -> Result<Self> {
         Self::new(params, params.require_gain()?)
+    }
+
+    /// The same MoRPI with the sensor's white-noise density of the variant's axis (the
+    /// accelerometer's [m/s^2/sqrt(Hz)] for MoRPI-A, the gyro's [rad/s/sqrt(Hz)] for MoRPI-G),
+    /// from the dataset's IMU figures; `None`, 0 or non-finite: unknown. A density in the
+    /// parameters (the configuration) takes precedence ([`segments`]).
+    pub fn with_sensor_density(mut self, density: Option<f64>) -> Self {
+        self.sensor_density = density.filter(|d| d.is_finite() && *d > 0.0);
+        self
+    }
+
+    /// The sensor density given by [`Self::with_sensor_density`].
+    pub fn sensor_density(&self) -> Option<f64> {
+        self.sensor_density
     }
 
     /// The gain k in use.
@@ -199,7 +231,7 @@ impl Morpi {
     /// # Errors
     /// Invalid IMU input or fewer than two samples.
     pub fn run(&mut self, imu: &[ImuSample], initial: &PoseSample) -> Result<MorpiSolution> {
-        let bounds = segments(&self.params, imu)?;
+        let bounds = segments(&self.params, imu, self.sensor_density)?;
         let attitude = integrate_attitude(imu, initial.c_b_n);
         let yaw = yaw_series(&attitude);
         let mut former = SegmentHeading::new(self.params.heading(), initial.euler().yaw);

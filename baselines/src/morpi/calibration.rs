@@ -5,12 +5,27 @@
 //! One gain is right only while speed, period and amplitude of the motion keep the relation of
 //! the training data: the quarter-root law maps a signal range to a stride length, and a run
 //! with the same range but a different speed-to-period ratio gets the same length per segment.
+//!
+//! Each training run is segmented with the guard of its own sensor noise
+//! ([`super::noise`]): [`TrainingRun::noise_density`], the dataset's figure for the run's IMU.
 
 use super::algorithm::segments;
 use super::hyperparams::MorpiParams;
 use crate::error::{Error, Result};
 use crate::metrics::{polyline_length, ErrorPlane};
 use nav::{ImuSample, PoseSample};
+
+/// One training run of the calibration.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TrainingRun<'a> {
+    /// The IMU stream.
+    pub imu: &'a [ImuSample],
+    /// The ground-truth path length D_i \[m\].
+    pub path_length_m: f64,
+    /// The sensor's white-noise density of the segmented axis [unit/sqrt(Hz)] (`None`:
+    /// unknown; see [`super::segments`]).
+    pub noise_density: Option<f64>,
+}
 
 /// A fitted MoRPI gain with the per-trajectory values it averages.
 #[derive(Clone, Debug, PartialEq)]
@@ -22,30 +37,38 @@ pub struct MorpiCalibration {
 }
 
 impl MorpiCalibration {
-    /// Fits the gain on `training` pairs of (IMU stream, ground truth of the same run); D_i is
+    /// Fits the gain on `training` pairs of (IMU stream, ground truth of the same run), all
+    /// recorded with a sensor of white-noise density `noise_density` (`None`: unknown); D_i is
     /// the horizontal polyline length of the ground truth, so pass noise-free or smoothed truth
     /// (noisy samples lengthen the polyline, see [`crate::metrics`]), or use
     /// [`Self::fit_with_lengths`].
     ///
     /// # Errors
     /// As [`Self::fit_with_lengths`].
-    pub fn fit(params: &MorpiParams, training: &[(&[ImuSample], &[PoseSample])]) -> Result<Self> {
-        let with_lengths: Vec<(&[ImuSample], f64)> = training
+    pub fn fit(
+        params: &MorpiParams,
+        training: &[(&[ImuSample], &[PoseSample])],
+        noise_density: Option<f64>,
+    ) -> Result<Self> {
+        let runs: Vec<TrainingRun> = training
             .iter()
-            .map(|(imu, gt)| (*imu, polyline_length(gt, ErrorPlane::Horizontal)))
+            .map(|(imu, gt)| TrainingRun {
+                imu,
+                path_length_m: polyline_length(gt, ErrorPlane::Horizontal),
+                noise_density,
+            })
             .collect();
-        Self::fit_with_lengths(params, &with_lengths)
+        Self::fit_with_lengths(params, &runs)
     }
 
-    /// Fits the gain on `training` pairs of (IMU stream, ground-truth path length D_i \[m\]).
+    /// Fits the gain on `training` runs (IMU stream, ground-truth path length D_i, sensor
+    /// noise).
     ///
     /// # Errors
     /// [`Error::InsufficientData`] for no trajectories; [`Error::Calibration`] naming the
-    /// trajectory whose path length or quarter-root sum is zero; invalid IMU input.
-    pub fn fit_with_lengths(
-        params: &MorpiParams,
-        training: &[(&[ImuSample], f64)],
-    ) -> Result<Self> {
+    /// trajectory whose path length or quarter-root sum is zero, or that has no peak above the
+    /// guard; invalid IMU input.
+    pub fn fit_with_lengths(params: &MorpiParams, training: &[TrainingRun]) -> Result<Self> {
         if training.is_empty() {
             return Err(Error::InsufficientData {
                 what: "MoRPI calibration (training trajectories)".into(),
@@ -54,8 +77,9 @@ impl MorpiCalibration {
             });
         }
         let mut per_trajectory = Vec::with_capacity(training.len());
-        for (index, &(imu, d)) in training.iter().enumerate() {
-            let sum: f64 = segments(params, imu)
+        for (index, run) in training.iter().enumerate() {
+            let d = run.path_length_m;
+            let sum: f64 = segments(params, run.imu, run.noise_density)
                 .map_err(|e| Error::Calibration {
                     index,
                     reason: e.to_string(),

@@ -14,15 +14,22 @@
 //! heading = "circular-mean"      # or "straight-route"
 //! turn_threshold_deg = 45.0      # straight-route only
 //! # gain = 0.88                  # absent: calibrate with MorpiCalibration::fit
+//! # noise_density_mps2_per_sqrt_hz = 1.18e-3   # absent: the dataset's IMU figure, else estimated
 //!
 //! [morpi-g]                      # yaw rate w_z
 //! min_peak_spacing_s = 0.92
 //! min_prominence_rad_per_s = 0.3
 //! min_height_rad_per_s = 0.25
 //! # min_width_s = ...            # absent: no width threshold
+//! # noise_density_rad_per_s_per_sqrt_hz = 1.22e-4
 //! ```
 //!
 //! A threshold can be neutralised with 0 (prominence, width) or a very negative height.
+//!
+//! The noise density is the sensor's white-noise density of the segmented axis (the
+//! accelerometer's for MoRPI-A, the gyro's for MoRPI-G; the values above are the Xsens DOT
+//! datasheet's 120 ug/sqrt(Hz) and 0.007 deg/s/sqrt(Hz)). It sets the guard against strides
+//! made of noise ([`super::noise`]); when set it takes precedence over the dataset's figure.
 
 use super::peaks::PeakCriteria;
 use crate::check;
@@ -108,6 +115,9 @@ pub struct MorpiASpec {
     pub turn_threshold_deg: f64,
     /// Segment-length gain k [m / (m/s^2)^(1/4)]; absent: calibrate on training data.
     pub gain: Option<f64>,
+    /// Accelerometer white-noise density [m/s^2/sqrt(Hz)]; absent: the dataset's IMU figure,
+    /// else estimated from the run ([`super::noise`]).
+    pub noise_density_mps2_per_sqrt_hz: Option<f64>,
 }
 
 impl Default for MorpiASpec {
@@ -120,6 +130,7 @@ impl Default for MorpiASpec {
             heading: HeadingSpec::CircularMean,
             turn_threshold_deg: 45.0,
             gain: None,
+            noise_density_mps2_per_sqrt_hz: None,
         }
     }
 }
@@ -142,6 +153,9 @@ pub struct MorpiGSpec {
     pub turn_threshold_deg: f64,
     /// Segment-length gain k [m / (rad/s)^(1/4)]; absent: calibrate on training data.
     pub gain: Option<f64>,
+    /// Gyro white-noise density [rad/s/sqrt(Hz)]; absent: the dataset's IMU figure, else
+    /// estimated from the run ([`super::noise`]).
+    pub noise_density_rad_per_s_per_sqrt_hz: Option<f64>,
 }
 
 impl Default for MorpiGSpec {
@@ -154,6 +168,7 @@ impl Default for MorpiGSpec {
             heading: HeadingSpec::CircularMean,
             turn_threshold_deg: 45.0,
             gain: None,
+            noise_density_rad_per_s_per_sqrt_hz: None,
         }
     }
 }
@@ -169,6 +184,7 @@ pub struct MorpiParams {
     min_height: Option<f64>,
     heading: HeadingMode,
     gain: Option<f64>,
+    noise_density: Option<f64>,
 }
 
 /// Relative height of the width measurement: the full base, as in the reference code.
@@ -202,6 +218,10 @@ impl MorpiParams {
     /// Gain k, when configured.
     pub fn gain(&self) -> Option<f64> {
         self.gain
+    }
+    /// The configured white-noise density of the segmented axis [unit/sqrt(Hz)], when set.
+    pub fn noise_density(&self) -> Option<f64> {
+        self.noise_density
     }
 
     /// The defaults of a variant (docs/physics.md section 4), without a gain.
@@ -251,6 +271,7 @@ fn validate_common(
     heading: HeadingSpec,
     turn_deg: f64,
     gain: Option<f64>,
+    noise_density: (&str, Option<f64>),
 ) -> Result<MorpiParams> {
     let p = variant.name();
     let f = |n: &str| format!("{p}.{n}");
@@ -283,6 +304,10 @@ fn validate_common(
     let gain = gain
         .map(|g| validate::positive(&f("gain"), g))
         .transpose()?;
+    let noise_density = noise_density
+        .1
+        .map(|d| validate::positive(&f(noise_density.0), d))
+        .transpose()?;
     Ok(MorpiParams {
         variant,
         min_peak_spacing,
@@ -296,6 +321,7 @@ fn validate_common(
             },
         },
         gain,
+        noise_density,
     })
 }
 
@@ -321,6 +347,10 @@ impl MorpiASpec {
             self.heading,
             self.turn_threshold_deg,
             self.gain,
+            (
+                "noise_density_mps2_per_sqrt_hz",
+                self.noise_density_mps2_per_sqrt_hz,
+            ),
         )
     }
 }
@@ -347,6 +377,10 @@ impl MorpiGSpec {
             self.heading,
             self.turn_threshold_deg,
             self.gain,
+            (
+                "noise_density_rad_per_s_per_sqrt_hz",
+                self.noise_density_rad_per_s_per_sqrt_hz,
+            ),
         )
     }
 }
@@ -420,6 +454,24 @@ mod tests {
         );
         let err = MorpiGSpec::from_toml("min_prominence_mps2 = 1.0").unwrap_err();
         assert!(err.to_string().contains("min_prominence_mps2"), "{err}");
+        let s = MorpiASpec::from_toml("noise_density_mps2_per_sqrt_hz = 0.0").unwrap();
+        let msg = s.validate().unwrap_err().to_string();
+        assert!(
+            msg.contains("morpi-a.noise_density_mps2_per_sqrt_hz"),
+            "{msg}"
+        );
+        let err = MorpiASpec::from_toml("noise_density_rad_per_s_per_sqrt_hz = 1e-4").unwrap_err();
+        assert!(err.to_string().contains("noise_density_rad_per_s"), "{err}");
+    }
+
+    #[test]
+    fn a_configured_noise_density_is_kept() {
+        let s = MorpiGSpec::from_toml("noise_density_rad_per_s_per_sqrt_hz = 1.22e-4").unwrap();
+        assert_eq!(s.validate().unwrap().noise_density(), Some(1.22e-4));
+        assert_eq!(
+            MorpiParams::defaults(MorpiVariant::Accel).noise_density(),
+            None
+        );
     }
 
     #[test]

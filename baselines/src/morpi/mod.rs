@@ -3,7 +3,9 @@
 //! code does it (docs/physics.md section 4).
 //!
 //! 1. Peaks of the signal, scipy-style ([`peaks`]), with thresholds in seconds converted at the
-//!    run's sample rate ([`hyperparams`]); the first and last samples close the outer segments.
+//!    run's sample rate ([`hyperparams`]) and a guard of 12 sigma of the sensor's white noise
+//!    against strides made of noise ([`noise`]); the first and last samples close the outer
+//!    segments.
 //! 2. Segment length d_j = k (max s - min s)^(1/4) over each peak-to-peak segment (a
 //!    Weinberg-style stride law); k from [`MorpiCalibration::fit`] on training runs only.
 //! 3. Heading from the gyro-integrated DCM: circular mean over the segment by default, or the
@@ -21,13 +23,17 @@ pub mod algorithm;
 pub mod calibration;
 pub mod heading;
 pub mod hyperparams;
+pub mod noise;
 pub mod peaks;
 
-pub use algorithm::{sample_rate, segments, Morpi, MorpiSegment, MorpiSolution, SegmentBounds};
-pub use calibration::MorpiCalibration;
+pub use algorithm::{
+    noise_floor, sample_rate, segments, Morpi, MorpiSegment, MorpiSolution, SegmentBounds,
+};
+pub use calibration::{MorpiCalibration, TrainingRun};
 pub use hyperparams::{
     HeadingMode, HeadingSpec, MorpiASpec, MorpiGSpec, MorpiParams, MorpiVariant,
 };
+pub use noise::{NoiseFloor, NoiseSource, NOISE_PROMINENCE_SIGMAS, QUIET_WINDOW_S};
 pub use peaks::{find_peaks, Peak, PeakCriteria};
 
 #[cfg(test)]
@@ -83,7 +89,7 @@ mod tests {
     fn one_segment_per_period_on_a_clean_snake() {
         let (imu, _) = snake(0.8, 3.0, 0.6, 0.0, 30.0);
         let params = MorpiParams::defaults(MorpiVariant::Gyro);
-        let segs = segments(&params, &imu).unwrap();
+        let segs = segments(&params, &imu, None).unwrap();
         // w_z peaks at t = 0, 3, 6, ...; t = 0 is the first sample (not a peak), so peaks at
         // 3..27 s (9) plus the first and last samples: 10 segments
         assert_eq!(segs.len(), 10);
@@ -97,7 +103,7 @@ mod tests {
         let params = MorpiParams::defaults(MorpiVariant::Gyro);
         let a = snake(0.8, 3.0, 0.6, 0.0, 60.0);
         let b = snake(0.8, 3.0, 0.6, 1.0, 45.0);
-        let cal = MorpiCalibration::fit(&params, &[(&a.0, &a.1), (&b.0, &b.1)]).unwrap();
+        let cal = MorpiCalibration::fit(&params, &[(&a.0, &a.1), (&b.0, &b.1)], None).unwrap();
         assert_eq!(cal.per_trajectory.len(), 2);
         let (imu, gt) = snake(0.8, 3.0, 0.6, -0.5, 42.0);
         let mut m = Morpi::new(params, cal.gain).unwrap();
@@ -142,7 +148,7 @@ mod tests {
                 w_b: Vec3::new(0.0, 0.0, 0.1),
             })
             .collect();
-        let err = segments(&MorpiParams::defaults(MorpiVariant::Gyro), &imu).unwrap_err();
+        let err = segments(&MorpiParams::defaults(MorpiVariant::Gyro), &imu, None).unwrap_err();
         assert!(
             matches!(err, crate::Error::NoPeriodicMotion { .. }),
             "{err}"
@@ -166,7 +172,9 @@ mod tests {
         use rand::SeedableRng;
         use rand_distr::{Distribution, Normal};
         // 5 minutes at 120 Hz; white noise from far below to far above the configured
-        // prominences, on a constant offset (a bias, or the lateral force of a gentle turn)
+        // prominences, on a constant offset (a bias, or the lateral force of a gentle turn);
+        // the guard's sigma given as the sensor's density (sigma / sqrt(f_s)) and estimated
+        // from the run (the quietest window)
         for (case, sigma) in [1e-4, 1e-2, 0.1, 1.0, 30.0].into_iter().enumerate() {
             for offset in [0.0, 0.05] {
                 let noise = Normal::new(0.0, sigma).unwrap();
@@ -187,15 +195,74 @@ mod tests {
                     })
                     .collect();
                 for variant in [MorpiVariant::Accel, MorpiVariant::Gyro] {
-                    let r = segments(&MorpiParams::defaults(variant), &imu);
-                    assert!(
-                        matches!(r, Err(crate::Error::NoPeriodicMotion { .. })),
-                        "{variant:?} at sigma {sigma}: noise made {} segments",
-                        r.map(|s| s.len()).unwrap_or(0)
-                    );
+                    for density in [Some(sigma / FS.sqrt()), None] {
+                        let r = segments(&MorpiParams::defaults(variant), &imu, density);
+                        assert!(
+                            matches!(r, Err(crate::Error::NoPeriodicMotion { .. })),
+                            "{variant:?} at sigma {sigma}, density {density:?}: noise made {} \
+                             segments",
+                            r.map(|s| s.len()).unwrap_or(0)
+                        );
+                    }
                 }
             }
         }
+    }
+
+    #[test]
+    fn the_configured_noise_prominence_alone_lets_noise_make_strides() {
+        use rand::SeedableRng;
+        use rand_distr::{Distribution, Normal};
+        // why the unknown-noise case estimates sigma instead of dropping the guard: white noise
+        // of 1 m/s^2 passes MoRPI-A's configured 0.9 m/s^2 prominence (a guard below it, as
+        // from a tiny stated density, leaves the configured thresholds alone)
+        let noise = Normal::new(0.0, 1.0).unwrap();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let imu: Vec<_> = (0..36_000)
+            .map(|k| ImuSample {
+                t: k as f64 / FS,
+                f_b: Vec3::new(0.0, noise.sample(&mut rng), -9.81),
+                w_b: Vec3::zeros(),
+            })
+            .collect();
+        let params = MorpiParams::defaults(MorpiVariant::Accel);
+        let made = segments(&params, &imu, Some(1e-9)).unwrap().len();
+        assert!(made > 100, "{made}");
+    }
+
+    #[test]
+    fn vibration_is_not_sensor_noise() {
+        // a clean snake (f_y peaks 1.0 m/s^2 every 3 s) under a 25 Hz vibration of 1.5 m/s^2:
+        // the moving signal's sample-to-sample spread is about 1.6 m/s^2 (12 times that is
+        // above every stride peak, the old guard's failure on real runs), the sensor's white
+        // noise (the Xsens DOT's 120 ug/sqrt(Hz): 0.013 m/s^2 per sample) is far below
+        let (mut imu, _) = snake(0.8, 3.0, 0.6, 0.0, 30.0);
+        for s in &mut imu {
+            let y = s.f_b.y() + 1.5 * (2.0 * PI * 25.0 * s.t).sin();
+            s.f_b = Vec3::new(s.f_b.x(), y, s.f_b.z());
+        }
+        let params = MorpiParams::defaults(MorpiVariant::Accel);
+        let dot = 120e-6 * 9.806_65;
+        let segs = segments(&params, &imu, Some(dot)).unwrap();
+        assert_eq!(segs.len(), 10, "{segs:?}");
+        // the same with the density configured
+        let spec = MorpiASpec {
+            noise_density_mps2_per_sqrt_hz: Some(dot),
+            ..MorpiASpec::default()
+        };
+        assert_eq!(
+            segments(&spec.validate().unwrap(), &imu, None)
+                .unwrap()
+                .len(),
+            10
+        );
+        // unknown noise on a run that vibrates throughout: the quietest window is no quieter,
+        // so the guard refuses (conservative), and the message says to give the density
+        let err = segments(&params, &imu, None).unwrap_err().to_string();
+        assert!(
+            err.contains("quietest 2 s") && err.contains("give it"),
+            "{err}"
+        );
     }
 
     #[test]
@@ -208,9 +275,12 @@ mod tests {
             })
             .collect();
         let (_, gt) = snake(0.8, 3.0, 0.6, 0.0, 2.0);
-        let err =
-            MorpiCalibration::fit(&MorpiParams::defaults(MorpiVariant::Accel), &[(&imu, &gt)])
-                .unwrap_err();
+        let err = MorpiCalibration::fit(
+            &MorpiParams::defaults(MorpiVariant::Accel),
+            &[(&imu, &gt)],
+            None,
+        )
+        .unwrap_err();
         assert!(err.to_string().contains("trajectory 0"), "{err}");
     }
 }
