@@ -189,6 +189,10 @@ pub struct EvaluateArgs {
     /// `coverage` says how many); without it such an estimate is an error.
     #[arg(long)]
     pub allow_partial: bool,
+    /// Window of the relative trajectory error RTE \[s\] (RoNIN's one minute by default; a run
+    /// shorter than the window has its whole-run drift scaled to the window).
+    #[arg(long, default_value_t = baselines::metrics::RTE_WINDOW_S)]
+    pub rte_window_s: f64,
 }
 
 /// Export formats.

@@ -1,4 +1,5 @@
-//! `pidr-bench evaluate`: the paper's metrics of an estimate against a truth file.
+//! `pidr-bench evaluate`: the paper's metrics of an estimate against a truth file, with the
+//! literature's final drift and RTE (`--rte-window-s`, default RoNIN's 60 s) beside them.
 
 use crate::cli::EvaluateArgs;
 use anyhow::{Context, Result};
@@ -23,6 +24,13 @@ pub struct EvaluationReport {
     pub fde_m: f64,
     /// PRMSE / D * 100 [%].
     pub tde_pct: f64,
+    /// Final drift FDE / D * 100 [%].
+    pub drift_pct: f64,
+    /// RTE over windows of `rte_window_s` \[m\] (`baselines::metrics::relative_trajectory_error`;
+    /// `null` with fewer than two epochs).
+    pub rte_m: Option<f64>,
+    /// The RTE window \[s\].
+    pub rte_window_s: f64,
     /// Ground-truth path length D \[m\], with the reference's noise inflation removed
     /// ([`baselines::metrics::path_length_denoised`]).
     pub path_length_m: f64,
@@ -49,6 +57,9 @@ impl EvaluationReport {
             mate_m: m.mate,
             fde_m: m.fde,
             tde_pct: m.tde_pct,
+            drift_pct: m.drift_pct,
+            rte_m: m.rte,
+            rte_window_s: m.rte_window_s,
             path_length_m: m.path_length,
             coverage: m.coverage,
         }
@@ -77,13 +88,15 @@ pub fn run(args: EvaluateArgs) -> Result<()> {
         Coverage::Full
     };
     let d = path_length_denoised(&truth, plane);
-    let m = evaluate_covered(&est, &truth, plane, Some(d), coverage).with_context(|| {
-        format!(
-            "evaluating {} against {}",
-            args.estimate.display(),
-            args.truth.display()
-        )
-    })?;
+    let m = evaluate_covered(&est, &truth, plane, Some(d), coverage)
+        .and_then(|m| m.with_rte_window(args.rte_window_s))
+        .with_context(|| {
+            format!(
+                "evaluating {} against {}",
+                args.estimate.display(),
+                args.truth.display()
+            )
+        })?;
     let r = EvaluationReport::new(&m, plane);
     println!("{}", serde_json::to_string(&r)?);
     let covered = if r.coverage < 1.0 {
@@ -96,11 +109,12 @@ pub fn run(args: EvaluateArgs) -> Result<()> {
         .map(|x| format!("{} {:.3} {}", x.name, (x.of_metrics)(&m), x.unit))
         .collect();
     println!(
-        "{} | D {:.2} m | {} epochs ({}{covered})",
+        "{} | D {:.2} m | {} epochs ({}{covered}) | RTE window {} s",
         metrics.join(" | "),
         r.path_length_m,
         r.epochs,
-        r.plane
+        r.plane,
+        r.rte_window_s
     );
     Ok(())
 }
@@ -116,8 +130,12 @@ mod tests {
             mate: 2.0,
             fde: 3.0,
             tde_pct: 4.0,
+            drift_pct: 12.0,
+            rte: Some(5.0),
+            rte_window_s: 60.0,
             path_length: 25.0,
             series: vec![(0.0, 1.0)],
+            errors: vec![(0.0, nav::Vec3::new(1.0, 0.0, 0.0))],
             coverage: 1.0,
         };
         let r = EvaluationReport::new(&m, ErrorPlane::Horizontal);

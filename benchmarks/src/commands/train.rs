@@ -15,6 +15,14 @@ use std::path::Path;
 
 /// Training trajectories of a built-in dataset (`--train` or the paper's split).
 fn built_in(name: &str, train: &[String], run: u64) -> Result<Vec<TrajectoryData>> {
+    built_in_records(name, train, run)?
+        .iter()
+        .map(TrajectoryRecord::training_data)
+        .collect()
+}
+
+/// The records of [`built_in`]'s training trajectories.
+fn built_in_records(name: &str, train: &[String], run: u64) -> Result<Vec<TrajectoryRecord>> {
     let ds = sim::datasets::dataset(name)?;
     let names: Vec<String> = if train.is_empty() {
         ds.splits
@@ -28,15 +36,12 @@ fn built_in(name: &str, train: &[String], run: u64) -> Result<Vec<TrajectoryData
     names
         .iter()
         .map(|n| {
-            records
-                .get(n)
-                .with_context(|| {
-                    format!(
-                        "dataset {name} has no trajectory {n}; available: {}",
-                        records.keys().cloned().collect::<Vec<_>>().join(", ")
-                    )
-                })
-                .and_then(TrajectoryRecord::training_data)
+            records.get(n).cloned().with_context(|| {
+                format!(
+                    "dataset {name} has no trajectory {n}; available: {}",
+                    records.keys().cloned().collect::<Vec<_>>().join(", ")
+                )
+            })
         })
         .collect()
 }
@@ -87,6 +92,14 @@ fn from_dir(dir: &Path, train: &[String]) -> Result<Vec<TrajectoryData>> {
 /// Training trajectories of a dataset folder (`dataset.toml`, as `simulate --dataset` writes
 /// it): `--train` names trajectories, default the primary split's training set.
 fn from_dataset_dir(dir: &Path, train: &[String]) -> Result<Vec<TrajectoryData>> {
+    dataset_dir_records(dir, train)?
+        .iter()
+        .map(TrajectoryRecord::training_data)
+        .collect()
+}
+
+/// The records of [`from_dataset_dir`]'s training trajectories.
+fn dataset_dir_records(dir: &Path, train: &[String]) -> Result<Vec<TrajectoryRecord>> {
     let file = crate::dataset_dir::DatasetFile::read(dir)?;
     let names = if train.is_empty() {
         file.splits
@@ -101,10 +114,7 @@ fn from_dataset_dir(dir: &Path, train: &[String]) -> Result<Vec<TrajectoryData>>
     } else {
         train.to_vec()
     };
-    crate::experiments::disk::records_from_dir(dir, &file, &names)?
-        .iter()
-        .map(TrajectoryRecord::training_data)
-        .collect()
+    crate::experiments::disk::records_from_dir(dir, &file, &names)
 }
 
 /// Runs `train`.
@@ -137,6 +147,17 @@ pub fn run(args: TrainArgs) -> Result<()> {
         Reuse::Replace { force: args.force },
         &inputs,
     )?;
+    if let Fit::MorpiGain(method) = fit {
+        // MoRPI needs the IMU, the GT path length and the sensor noise, not GT on IMU epochs
+        let runs = morpi_runs(path, &args, method)?;
+        return fit_morpi(
+            &args,
+            method,
+            &inputs,
+            &runs,
+            platform_of(path, &args.dataset),
+        );
+    }
     let data = if path.join(crate::dataset_dir::DATASET_FILE).is_file() {
         from_dataset_dir(path, &args.train)?
     } else if path.is_dir() {
@@ -146,15 +167,7 @@ pub fn run(args: TrainArgs) -> Result<()> {
     };
     let kind = match fit {
         Fit::Network(kind) => kind,
-        Fit::MorpiGain(method) => {
-            return fit_morpi(
-                &args,
-                method,
-                &inputs,
-                &data,
-                platform_of(path, &args.dataset),
-            );
-        }
+        Fit::MorpiGain(_) => bail!("{}: a MoRPI fit is not a network", args.method),
         Fit::FloorGt => return store_floor(&args, &inputs, &data),
         Fit::Window => return train_window(&args, &inputs, &data),
         Fit::Nothing => bail!("{} has nothing to train", args.method),
@@ -233,6 +246,13 @@ pub struct MorpiFit {
     pub training: Vec<(String, f64)>,
     /// `horizontal` or `3d`: how the path lengths were measured.
     pub plane: String,
+    /// The sensor's white-noise density of the segmented axis that the fit's noise guard used
+    /// ([m/s^2/sqrt(Hz)] for `morpi-a`, [rad/s/sqrt(Hz)] for `morpi-g`): the config's, else the
+    /// training data's IMU figure where every run has the same; `null` where unknown (each run's
+    /// guard was then estimated from its quietest window). `navigate --model` takes it unless its
+    /// `--config` sets one. Absent in fits written before it existed (read as `null`).
+    #[serde(default)]
+    pub noise_density: Option<f64>,
 }
 
 /// Reads the JSON fit `file` of a model directory written by `train --method <methods>`
@@ -330,13 +350,55 @@ fn platform_of(path: &Path, name: &str) -> sim::datasets::Platform {
     }
 }
 
-/// Fits the MoRPI gain on `data` (each trajectory's GT path length, denoised, in the
-/// platform's plane) and stores it with the training list in `args.out`.
+/// One training run of a MoRPI fit: its name, IMU, GT and the sensor's white-noise density
+/// of the segmented axis (`None`: unknown).
+struct MorpiRun {
+    name: String,
+    imu: Vec<nav::ImuSample>,
+    gt: Vec<PoseSample>,
+    noise_density: Option<f64>,
+}
+
+/// The training runs of a MoRPI fit of `--method` from `path`: a dataset folder's or built-in
+/// dataset's records with their IMU figures (`drift`), or a `simulate` folder's runs (noise
+/// unknown).
+fn morpi_runs(path: &Path, args: &TrainArgs, method: baselines::Method) -> Result<Vec<MorpiRun>> {
+    let of_records = |records: Vec<TrajectoryRecord>| {
+        records
+            .into_iter()
+            .map(|r| MorpiRun {
+                noise_density: crate::experiments::methods::morpi_sensor_density(method, &r.drift),
+                name: r.name,
+                imu: r.imu,
+                gt: r.gt,
+            })
+            .collect()
+    };
+    Ok(if path.join(crate::dataset_dir::DATASET_FILE).is_file() {
+        of_records(dataset_dir_records(path, &args.train)?)
+    } else if path.is_dir() {
+        from_dir(path, &args.train)?
+            .into_iter()
+            .map(|d| MorpiRun {
+                name: d.name,
+                imu: d.imu,
+                gt: d.gt,
+                noise_density: None,
+            })
+            .collect()
+    } else {
+        of_records(built_in_records(&args.dataset, &args.train, args.run)?)
+    })
+}
+
+/// Fits the MoRPI gain on `runs` (each trajectory's GT path length, denoised, in the platform's
+/// plane; each run's noise guard from the config's density, else its sensor figure) and stores
+/// it with the training list and the noise density in `args.out`.
 fn fit_morpi(
     args: &TrainArgs,
     method: baselines::Method,
     inputs: &[&Path],
-    data: &[TrajectoryData],
+    runs: &[MorpiRun],
     platform: sim::datasets::Platform,
 ) -> Result<()> {
     let name = args.method.as_str();
@@ -357,32 +419,65 @@ fn fit_morpi(
         }
         sim::datasets::Platform::Auv => (baselines::metrics::ErrorPlane::Spatial, "3d"),
     };
-    let lengths: Vec<f64> = data
+    let lengths: Vec<f64> = runs
         .iter()
         .map(|d| baselines::metrics::path_length_denoised(&d.gt, plane))
         .collect();
-    let pairs: Vec<(&[nav::ImuSample], f64)> = data
+    let training: Vec<baselines::morpi::TrainingRun> = runs
         .iter()
         .zip(&lengths)
-        .map(|(d, l)| (d.imu.as_slice(), *l))
+        .map(|(d, l)| baselines::morpi::TrainingRun {
+            imu: &d.imu,
+            path_length_m: *l,
+            noise_density: d.noise_density,
+        })
         .collect();
-    let fit = baselines::morpi::MorpiCalibration::fit_with_lengths(&params, &pairs)
-        .with_context(|| format!("fitting {name} on {}", args.dataset))?;
+    let fit = baselines::morpi::MorpiCalibration::fit_with_lengths(&params, &training)
+        .with_context(|| {
+            let names: Vec<String> = runs
+                .iter()
+                .enumerate()
+                .map(|(k, r)| format!("{k}: {}", r.name))
+                .collect();
+            format!(
+                "fitting {name} on {} (training trajectories {})",
+                args.dataset,
+                names.join(", ")
+            )
+        })?;
+    let noise_density = params.noise_density().or_else(|| common_density(runs));
     let stored = MorpiFit {
         format: MORPI_FORMAT.into(),
         method: name.into(),
         gain: fit.gain,
-        training: data.iter().map(|d| d.name.clone()).zip(lengths).collect(),
+        training: runs.iter().map(|d| d.name.clone()).zip(lengths).collect(),
         plane: plane_name.into(),
+        noise_density,
     };
     store_fit(args, inputs, MORPI_FILE, &stored, |_| Ok(()))?;
+    let noise = match noise_density {
+        Some(d) => format!("sensor noise density {d:.3e} /sqrt(Hz)"),
+        None => "sensor noise unknown (each run's guard from its quietest window)".into(),
+    };
     eprintln!(
-        "fitted {name} on {} trajectories: gain {:.6}; model in {}",
-        data.len(),
+        "fitted {name} on {} trajectories: gain {:.6}, {noise}; model in {}",
+        runs.len(),
         fit.gain,
         args.out.display()
     );
     Ok(())
+}
+
+/// The noise density every run shares (within 1e-9 relative), `None` if one is unknown or
+/// they differ.
+fn common_density(runs: &[MorpiRun]) -> Option<f64> {
+    let first = runs.first()?.noise_density?;
+    runs.iter()
+        .all(|r| {
+            r.noise_density
+                .is_some_and(|d| (d - first).abs() <= 1e-9 * first)
+        })
+        .then_some(first)
 }
 
 /// The file a floor's fit is stored in, beside `floor-gt-<k>.csv`, one per training run.
@@ -506,4 +601,51 @@ fn store_floor(args: &TrainArgs, inputs: &[&Path], data: &[TrajectoryData]) -> R
         args.out.display()
     );
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_morpi_fit_without_the_noise_density_still_loads() {
+        // a morpi.json written before the fit stored its noise density
+        let dir = tempfile::tempdir().unwrap();
+        let old = r#"{"format": "pidr-bench-morpi-v1", "method": "morpi-a", "gain": 0.88,
+            "training": [["a", 33.7]], "plane": "horizontal"}"#;
+        std::fs::write(dir.path().join(MORPI_FILE), old).unwrap();
+        let fit = MorpiFit::load(dir.path()).unwrap();
+        assert_eq!((fit.gain, fit.noise_density), (0.88, None));
+        // and a new one keeps it
+        let new = MorpiFit {
+            noise_density: Some(1.1768e-3),
+            ..fit
+        };
+        std::fs::write(
+            dir.path().join(MORPI_FILE),
+            serde_json::to_string(&new).unwrap(),
+        )
+        .unwrap();
+        assert_eq!(
+            MorpiFit::load(dir.path()).unwrap().noise_density,
+            Some(1.1768e-3)
+        );
+    }
+
+    #[test]
+    fn the_common_density_is_that_of_every_run_or_none() {
+        let run = |d: Option<f64>| MorpiRun {
+            name: "r".into(),
+            imu: Vec::new(),
+            gt: Vec::new(),
+            noise_density: d,
+        };
+        assert_eq!(
+            common_density(&[run(Some(1e-3)), run(Some(1e-3))]),
+            Some(1e-3)
+        );
+        assert_eq!(common_density(&[run(Some(1e-3)), run(Some(2e-3))]), None);
+        assert_eq!(common_density(&[run(Some(1e-3)), run(None)]), None);
+        assert_eq!(common_density(&[]), None);
+    }
 }

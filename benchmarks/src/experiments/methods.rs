@@ -4,7 +4,7 @@
 use super::data::TrajectoryRecord;
 use anyhow::{Context, Result};
 use baselines::metrics::{evaluate_at_truth_epochs, TrajectoryMetrics};
-use baselines::morpi::MorpiCalibration;
+use baselines::morpi::{Morpi, MorpiCalibration, TrainingRun};
 use baselines::{Baseline, BaselinesConfig, Method};
 use nav::{Navigator, PoseSample};
 use serde::{Deserialize, Serialize};
@@ -29,6 +29,17 @@ pub struct Evaluation {
     pub fde_m: f64,
     /// TDE = PRMSE / D * 100 [%].
     pub tde_pct: f64,
+    /// Final drift FDE / D * 100 [%] (`baselines::metrics`); absent in results written before
+    /// it existed.
+    #[serde(default)]
+    pub drift_pct: Option<f64>,
+    /// RTE over windows of `rte_window_s` \[m\] (`baselines::metrics::relative_trajectory_error`);
+    /// absent with fewer than two epochs and in results written before it existed.
+    #[serde(default)]
+    pub rte_m: Option<f64>,
+    /// The RTE window \[s\] (RoNIN's 60 s, `baselines::metrics::RTE_WINDOW_S`).
+    #[serde(default)]
+    pub rte_window_s: Option<f64>,
     /// D \[m\].
     pub path_length_m: f64,
     /// Evaluated epochs.
@@ -120,6 +131,9 @@ impl Evaluation {
             mate_m: m.mate,
             fde_m: m.fde,
             tde_pct: m.tde_pct,
+            drift_pct: Some(m.drift_pct),
+            rte_m: m.rte,
+            rte_window_s: Some(m.rte_window_s),
             path_length_m: m.path_length,
             epochs: m.series.len(),
             ate: thin(&m.series).into_iter().map(|(t, e)| [t, e]).collect(),
@@ -169,8 +183,23 @@ pub fn score(method: &str, rec: &TrajectoryRecord, estimate: &[PoseSample]) -> R
     Ok(Evaluation::new(method, &rec.name, &m, estimate))
 }
 
+/// The sensor's white-noise density of the axis MoRPI `method` segments, from a record's IMU
+/// figures (`rec.drift`: the simulated IMU's, or an imported dataset's preset or static-window
+/// estimate): the accelerometer's [m/s^2/sqrt(Hz)] for MoRPI-A, the gyro's [rad/s/sqrt(Hz)] for
+/// MoRPI-G; `None` where the figure is 0 or absent (unknown: MoRPI then estimates it from the
+/// run's quietest window, `baselines::morpi::noise`).
+pub fn morpi_sensor_density(method: Method, drift: &baselines::drift::DriftInputs) -> Option<f64> {
+    let d = match method {
+        Method::MorpiA => drift.accel_noise_density,
+        Method::MorpiG => drift.gyro_noise_density,
+        _ => return None,
+    };
+    (d.is_finite() && d > 0.0).then_some(d)
+}
+
 /// Fits the MoRPI gain of `method` on training records (noise-free path lengths, as
-/// [`MorpiCalibration::fit_with_lengths`] asks).
+/// [`MorpiCalibration::fit_with_lengths`] asks; each record's sensor noise from its IMU
+/// figures, [`morpi_sensor_density`]).
 ///
 /// # Errors
 /// Calibration failures (no peaks, zero length).
@@ -182,15 +211,41 @@ pub fn calibrate_morpi(
     let params = config
         .morpi_params(method)
         .with_context(|| format!("{method} is not a MoRPI method"))?;
-    let pairs: Vec<(&[nav::ImuSample], f64)> = training
+    let runs: Vec<TrainingRun> = training
         .iter()
-        .map(|r| (r.imu.as_slice(), r.path_length_m))
+        .map(|r| TrainingRun {
+            imu: &r.imu,
+            path_length_m: r.path_length_m,
+            noise_density: morpi_sensor_density(method, &r.drift),
+        })
         .collect();
-    Ok(MorpiCalibration::fit_with_lengths(&params, &pairs)?)
+    Ok(MorpiCalibration::fit_with_lengths(&params, &runs)?)
 }
 
-/// Runs a baseline on a record and scores it at every reference epoch (MoRPI too: it moves
-/// along each segment at the segment's mean velocity).
+/// Runs MoRPI `method` with gain `gain` on a record (its sensor noise from the record's IMU
+/// figures, [`morpi_sensor_density`]) and scores it at every reference epoch: it moves along
+/// each segment at the segment's mean velocity.
+///
+/// # Errors
+/// Not a MoRPI method, an invalid gain, navigation or evaluation failures, naming the method
+/// and trajectory.
+pub fn run_morpi(
+    config: &BaselinesConfig,
+    method: Method,
+    display: &str,
+    gain: f64,
+    rec: &TrajectoryRecord,
+) -> Result<Evaluation> {
+    let params = config
+        .morpi_params(method)
+        .with_context(|| format!("{method} is not a MoRPI method"))?;
+    let mut nav =
+        Morpi::new(params, gain)?.with_sensor_density(morpi_sensor_density(method, &rec.drift));
+    run_navigator(&mut nav, display, rec)
+}
+
+/// Runs a baseline on a record and scores it at every reference epoch (MoRPI with gain
+/// `morpi_gain` goes through [`run_morpi`], with the record's sensor noise).
 ///
 /// # Errors
 /// Navigation or evaluation failures, naming the method and trajectory.
@@ -201,6 +256,9 @@ pub fn run_baseline(
     morpi_gain: Option<f64>,
     rec: &TrajectoryRecord,
 ) -> Result<Evaluation> {
+    if let (Method::MorpiA | Method::MorpiG, Some(gain)) = (method, morpi_gain) {
+        return run_morpi(config, method, display, gain, rec);
+    }
     let mut nav: Baseline = config.baseline(method, morpi_gain)?;
     run_navigator(&mut nav, display, rec)
 }
@@ -322,7 +380,7 @@ fn morpi_cells(ctx: &dyn MethodContext, split: &Split, method: Method, display: 
         .test
         .iter()
         .map(|r| match &gain {
-            Ok(k) => run_baseline(&cfg, method, display, Some(*k), r),
+            Ok(k) => run_morpi(&cfg, method, display, *k, r),
             Err(e) => Err(anyhow::anyhow!("{e:#}"))
                 .with_context(|| format!("calibration on {}", train.join(", "))),
         })
@@ -417,16 +475,19 @@ pub fn navigate_baseline(input: &NavigateInput) -> Result<nav::Trajectory> {
     };
     let config = spec.validate()?;
     let method: Method = input.id.parse()?;
-    let morpi = matches!(method, Method::MorpiA | Method::MorpiG);
-    let gain = if morpi {
+    if let Method::MorpiA | Method::MorpiG = method {
         let dir = model_of(input, "a gain fitted")?;
         let fit = crate::commands::train::MorpiFit::load(dir)?;
         same_method(&fit.method, input.id, dir)?;
-        Some(fit.gain)
-    } else {
-        None
-    };
-    let mut nav = config.baseline(method, gain)?;
+        let params = config
+            .morpi_params(method)
+            .with_context(|| format!("{method} is not a MoRPI method"))?;
+        // the sensor noise: the config's density, else the one the fit used (morpi.json), else
+        // estimated from the run (baselines::morpi::noise)
+        let mut nav = Morpi::new(params, fit.gain)?.with_sensor_density(fit.noise_density);
+        return Ok(nav.navigate_checked(input.imu, input.initial)?);
+    }
+    let mut nav = config.baseline(method, None)?;
     Ok(nav.navigate_checked(input.imu, input.initial)?)
 }
 
@@ -502,4 +563,23 @@ pub fn baseline_config(id: &str) -> Result<String> {
         "# {id}: every key with its default (a baselines config; other methods' tables may sit beside it)\n{}",
         toml::to_string(&table)?
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn morpi_takes_the_density_of_its_axis_and_zero_is_unknown() {
+        let drift = baselines::drift::DriftInputs {
+            accel_noise_density: 1.2e-3,
+            gyro_noise_density: 1.2e-4,
+            ..Default::default()
+        };
+        assert_eq!(morpi_sensor_density(Method::MorpiA, &drift), Some(1.2e-3));
+        assert_eq!(morpi_sensor_density(Method::MorpiG, &drift), Some(1.2e-4));
+        assert_eq!(morpi_sensor_density(Method::Ins2d, &drift), None);
+        let unknown = baselines::drift::DriftInputs::default();
+        assert_eq!(morpi_sensor_density(Method::MorpiA, &unknown), None);
+    }
 }

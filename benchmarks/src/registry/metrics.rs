@@ -8,6 +8,12 @@
 //! | `mate_m` | MATE | m | mean of the absolute trajectory error over the GT epochs |
 //! | `fde_m` | FDE | m | position error at the last GT epoch |
 //! | `tde_pct` | TDE | % | PRMSE / D * 100, D the GT path length |
+//! | `drift_pct` | Drift | % | FDE / D * 100: the final drift per distance travelled |
+//! | `rte_m` | RTE | m | RMS over windows of 60 s (RoNIN's) of the drift inside the window (start aligned); a run shorter than the window: its drift scaled to 60 s |
+//!
+//! Drift and RTE are the inertial-odometry literature's figures (RoNIN, TLIO), defined in
+//! `baselines::metrics` (`relative_trajectory_error`). A value missing from a stored evaluation
+//! (results written before the metric existed, an RTE of one epoch) reads as NaN.
 
 use crate::experiments::methods::Evaluation;
 use anyhow::{bail, Result};
@@ -38,7 +44,7 @@ impl Metric {
 }
 
 /// Every metric, in table order.
-pub const METRICS: [Metric; 4] = [
+pub const METRICS: [Metric; 6] = [
     Metric {
         id: "prmse_m",
         name: "PRMSE",
@@ -70,6 +76,22 @@ pub const METRICS: [Metric; 4] = [
         decimals: 1,
         of: |e| e.tde_pct,
         of_metrics: |m| m.tde_pct,
+    },
+    Metric {
+        id: "drift_pct",
+        name: "Drift",
+        unit: "%",
+        decimals: 1,
+        of: |e| e.drift_pct.unwrap_or(f64::NAN),
+        of_metrics: |m| m.drift_pct,
+    },
+    Metric {
+        id: "rte_m",
+        name: "RTE",
+        unit: "m",
+        decimals: 2,
+        of: |e| e.rte_m.unwrap_or(f64::NAN),
+        of_metrics: |m| m.rte.unwrap_or(f64::NAN),
     },
 ];
 
@@ -110,6 +132,9 @@ mod tests {
             mate_m: 2.0,
             fde_m: 3.0,
             tde_pct: 4.0,
+            drift_pct: Some(6.0),
+            rte_m: Some(7.0),
+            rte_window_s: Some(60.0),
             path_length_m: 5.0,
             epochs: 1,
             ate: Vec::new(),
@@ -117,6 +142,13 @@ mod tests {
             consistency: None,
         };
         let got: Vec<f64> = METRICS.iter().map(|m| (m.of)(&e)).collect();
-        assert_eq!(got, [1.0, 2.0, 3.0, 4.0]);
+        assert_eq!(got, [1.0, 2.0, 3.0, 4.0, 6.0, 7.0]);
+        // a stored evaluation from before the literature's metrics: NaN, not 0
+        let old = Evaluation {
+            drift_pct: None,
+            rte_m: None,
+            ..e
+        };
+        assert!(METRICS[4..].iter().all(|m| (m.of)(&old).is_nan()));
     }
 }
