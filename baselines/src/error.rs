@@ -37,14 +37,14 @@ pub enum Error {
     /// MoRPI found no periodic peaks: the run has no stride to measure, so MoRPI cannot
     /// navigate it (a plain circle or straight line, or peaks no larger than the noise).
     #[error(
-        "no periodic peaks in {signal}: none stands out by the configured prominence {configured} \
-         and {noise_sigmas} times {noise}, so MoRPI has no segment to navigate"
+        "no periodic peaks in {signal}: none passes the configured thresholds ({thresholds}) \
+         and a prominence of {noise_sigmas} times {noise}, so MoRPI has no segment to navigate"
     )]
     NoPeriodicMotion {
         /// The signal (`f_y [m/s^2]`, `w_z [rad/s]`).
         signal: String,
-        /// The configured prominence threshold.
-        configured: f64,
+        /// The configured peak thresholds (prominence, height, width, spacing).
+        thresholds: String,
         /// The noise multiple in force.
         noise_sigmas: f64,
         /// The noise sigma of the guard and its source (`morpi::NoiseFloor`'s description).

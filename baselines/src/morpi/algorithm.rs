@@ -113,7 +113,7 @@ pub fn segments(
     if peaks.is_empty() {
         return Err(Error::NoPeriodicMotion {
             signal: params.variant().signal_name().into(),
-            configured: params.min_prominence(),
+            thresholds: params.describe_thresholds(),
             noise_sigmas: NOISE_PROMINENCE_SIGMAS,
             noise: floor.to_string(),
         });

@@ -246,6 +246,20 @@ impl MorpiParams {
         }
     }
 
+    /// The peak thresholds in words, for messages: `prominence 0.9, width 0.54 s, spacing
+    /// 0.83 s` (the height only where one is set).
+    pub fn describe_thresholds(&self) -> String {
+        let mut parts = vec![format!("prominence {}", self.min_prominence)];
+        if let Some(h) = self.min_height {
+            parts.push(format!("height {h}"));
+        }
+        if let Some(w) = self.min_width {
+            parts.push(format!("width {w} s"));
+        }
+        parts.push(format!("spacing {} s", self.min_peak_spacing));
+        parts.join(", ")
+    }
+
     /// The gain, or an error naming the missing field.
     ///
     /// # Errors
@@ -421,6 +435,18 @@ mod tests {
         assert_eq!(g.min_distance, Some(110));
         assert_eq!(g.min_height, Some(0.25));
         assert_eq!(g.min_width, None);
+    }
+
+    #[test]
+    fn thresholds_are_described_with_their_units() {
+        assert_eq!(
+            MorpiParams::defaults(MorpiVariant::Accel).describe_thresholds(),
+            "prominence 0.9, width 0.54 s, spacing 0.83 s"
+        );
+        assert_eq!(
+            MorpiParams::defaults(MorpiVariant::Gyro).describe_thresholds(),
+            "prominence 0.3, height 0.25, spacing 0.92 s"
+        );
     }
 
     #[test]
