@@ -216,3 +216,124 @@ fn a_recording_takes_the_motion_of_one_run_and_the_errors_of_another() {
     assert!((err(&rec) - err(&errors)).norm() < 1e-12);
     assert!((err(&rec) - err(&motion)).norm() > 1e-6);
 }
+
+/// The bounds of `sim::environment::spectral` on the interpolant's error against the spectral
+/// sum, for a process of `sigma`, `components` and shortest period `period_s`: value, first
+/// and second derivative, sigma sqrt(2 K) omega_max^k (2 pi / N)^(6 - k) / c_k with c_k =
+/// 46 080, 120, 24.
+fn hermite_bounds(sigma: f64, components: usize, period_s: f64) -> [f64; 3] {
+    use sim::environment::spectral::NODES_PER_PERIOD;
+    let w_max = 2.0 * std::f64::consts::PI / period_s;
+    let theta = 2.0 * std::f64::consts::PI / NODES_PER_PERIOD as f64;
+    let a = sigma * (2.0 * components as f64).sqrt();
+    // plus round-off: 1e-14 of the k-th derivative's scale
+    let r = |k: i32| 1e-14 * a * w_max.powi(k);
+    [
+        a * theta.powi(6) / 46_080.0 + r(0),
+        a * w_max * theta.powi(5) / 120.0 + r(1),
+        a * w_max * w_max * theta.powi(4) / 24.0 + r(2),
+    ]
+}
+
+/// What the truth flies (the current and the speed multiplier of `auv-t10`'s runs) against
+/// the spectral sums they interpolate, at random times: within the bounds of the Hermite
+/// remainder, about 1e-10 m/s on the current and 1e-10 on the multiplier.
+#[test]
+fn the_flown_current_and_speed_are_their_spectral_sums_at_random_times() {
+    use rand::{Rng, SeedableRng};
+    let s = sim::datasets::scenario("auv-t10").expect("built-in");
+    let (cs, vs) = (
+        s.environment().current.clone().expect("a current"),
+        s.environment()
+            .speed_variation
+            .clone()
+            .expect("a speed variation"),
+    );
+    let current = hermite_bounds(cs.variation_sigma_mps, cs.components, cs.shortest_period_s);
+    let speed = hermite_bounds(
+        vs.fluctuation_sigma,
+        vs.components,
+        vs.fluctuation_shortest_period_s,
+    );
+    assert!(
+        current[0] < 2e-10 && speed[0] < 2e-10,
+        "{current:?} {speed:?}"
+    );
+    let mut times = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    for run in 0..4 {
+        let env = s.environment().draw(s.seed(), run);
+        let (c, v) = (env.current.expect("current"), env.speed.expect("speed"));
+        for _ in 0..2000 {
+            let t = s.duration_s() * times.random::<f64>();
+            let flown = c.eval(t);
+            let sums = c.variation.each_ref().map(|p| p.spectral_sum(t));
+            for (axis, sum) in sums.iter().enumerate() {
+                let mean = [c.mean_n[axis], 0.0, 0.0];
+                for k in 0..3 {
+                    let e = (flown[k][axis] - mean[k] - sum[k]).abs();
+                    assert!(
+                        e <= current[k],
+                        "run {run}, t {t}, axis {axis}, order {k}: {e:e}"
+                    );
+                }
+            }
+            let (m, sum) = (v.eval(t), v.fluctuation.spectral_sum(t));
+            let want = [
+                v.factor * (1.0 + sum[0]),
+                v.factor * sum[1],
+                v.factor * sum[2],
+            ];
+            for k in 0..3 {
+                let e = (m[k] - want[k]).abs();
+                assert!(
+                    e <= v.factor * speed[k] + 1e-15,
+                    "run {run}, t {t}, order {k}: {e:e}"
+                );
+            }
+        }
+    }
+}
+
+/// SHA-256 of the truth and of every ideal and measured sample and increment of run 1 of the
+/// first 20 s of `scenario`.
+fn run_digest(scenario: &Scenario) -> String {
+    use sha2::{Digest, Sha256};
+    let out = simulate(scenario, 1).expect("simulates");
+    let mut h = Sha256::new();
+    let mut put = |xs: &[f64]| xs.iter().for_each(|x| h.update(x.to_le_bytes()));
+    for k in &out.truth {
+        let (p, v) = (k.p_n, k.v_n);
+        let q = k.c_b_n.quaternion();
+        put(&[k.t, p.x(), p.y(), p.z(), v.x(), v.y(), v.z()]);
+        put(&[q.w, q.i, q.j, q.k]);
+    }
+    for imu in &out.imus {
+        for r in imu.ideal_rates.iter().chain(&imu.rates) {
+            put(&[r.t, r.f_b.x(), r.f_b.y(), r.f_b.z()]);
+            put(&[r.w_b.x(), r.w_b.y(), r.w_b.z()]);
+        }
+        for i in imu.ideal_increments.iter().chain(&imu.increments) {
+            put(&[i.t, i.dt, i.dv.x(), i.dv.y(), i.dv.z()]);
+            put(&[i.dtheta.x(), i.dtheta.y(), i.dtheta.z()]);
+        }
+    }
+    h.finalize().iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// An AUV mission without a current and without a speed variation gives the bytes it gave
+/// before the environment's processes were interpolated (digest produced by this test on
+/// commit a82a1ce, where they were summed term by term): the interpolation touches only what
+/// flies in an environment.
+#[test]
+fn an_auv_mission_in_still_water_gives_the_bytes_it_gave_before_the_interpolation() {
+    let mut spec = sim::datasets::scenario_spec("auv-t01").expect("built-in");
+    spec.duration_s = Some(20.0);
+    spec.current = None;
+    spec.speed_variation = None;
+    let s = Scenario::from_spec(&spec, "<still water>").expect("valid");
+    assert!(s.environment().is_empty());
+    assert_eq!(
+        run_digest(&s),
+        "4b626af4e3cb357ba5bf278437e52c4adef7e6295f5a248462498585c6097e3c"
+    );
+}

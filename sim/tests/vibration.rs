@@ -551,7 +551,10 @@ fn digest(name: &str) -> String {
 
 #[test]
 fn scenarios_without_vibration_give_the_bytes_they_gave_before_it() {
-    // produced by the same digest on commit dd39996 (before sim::vibration existed)
+    // produced by the same digest on commit dd39996 (before sim::vibration existed); the two
+    // AUV entries, which fly a current and a speed variation, re-produced when those became
+    // interpolated on a grid (docs/physics.md section 12; before, cc2c7638... and ad954fc1...):
+    // the still-water AUV bytes are held to the older commit in tests/environment.rs
     let golden = [
         (
             "snake",
@@ -563,11 +566,11 @@ fn scenarios_without_vibration_give_the_bytes_they_gave_before_it() {
         ),
         (
             "auv-t01",
-            "cc2c7638e960e71d8b83770313cd8afa488948d34a33edee859513d9c6c3bbcf",
+            "38120ddc3e2aff7e71abf9fc0e5b411d1b409e7596eec9c82c27b7a9ed1111b2",
         ),
         (
             "auv-template-t02",
-            "ad954fc136529b83cbd04496a15d7f90a7893cdcc60fd26f61c0176672a5195a",
+            "5bffa6f1aae37b0f7df80456e7cbbcf6a2613096b15d08768c1d16017e215640",
         ),
     ];
     for (name, want) in golden {

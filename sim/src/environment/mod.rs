@@ -10,7 +10,9 @@
 //! its own stream, so switching the current off leaves the speed draws, the IMU errors and the
 //! GT noise unchanged (they have streams of their own too).
 
+mod chunks;
 pub mod current;
+mod hermite;
 pub mod spectral;
 pub mod speed;
 
