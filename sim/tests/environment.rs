@@ -266,9 +266,13 @@ fn the_flown_current_and_speed_are_their_spectral_sums_at_random_times() {
         for _ in 0..2000 {
             let t = s.duration_s() * times.random::<f64>();
             let flown = c.eval(t);
-            let sums = c.variation.each_ref().map(|p| p.spectral_sum(t));
+            let sums = c.variation().each_ref().map(|p| p.spectral_sum(t));
             for (axis, sum) in sums.iter().enumerate() {
                 let mean = [c.mean_n[axis], 0.0, 0.0];
+                // the three axes are lanes of one table, with one process's arithmetic each
+                let alone = c.variation()[axis].eval(t);
+                assert_eq!([flown[1][axis], flown[2][axis]], [alone[1], alone[2]]);
+                assert_eq!(flown[0][axis], mean[0] + alone[0]);
                 for k in 0..3 {
                     let e = (flown[k][axis] - mean[k] - sum[k]).abs();
                     assert!(

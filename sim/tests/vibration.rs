@@ -566,11 +566,11 @@ fn scenarios_without_vibration_give_the_bytes_they_gave_before_it() {
         ),
         (
             "auv-t01",
-            "38120ddc3e2aff7e71abf9fc0e5b411d1b409e7596eec9c82c27b7a9ed1111b2",
+            "1381e8e6643a6304920018fd65e3fe826b8d4f901658e7e362463e6e39d8c6f0",
         ),
         (
             "auv-template-t02",
-            "5bffa6f1aae37b0f7df80456e7cbbcf6a2613096b15d08768c1d16017e215640",
+            "13071c2aae7f065a3c491d01dcbae3e654efcbb73f39915d635c6cc300ce8be4",
         ),
     ];
     for (name, want) in golden {

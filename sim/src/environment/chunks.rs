@@ -3,26 +3,33 @@
 //! | symbol | meaning |
 //! |---|---|
 //! | c | chunk index, 0, 1, 2, ... |
-//! | b | bucket of chunk c: floor(log2(c + 1)); bucket b holds the 2^b chunks 2^b - 1 .. 2^(b+1) - 2 |
-//! | B | number of buckets, [`BUCKETS`]: chunks 0 .. 2^B - 2 are stored |
+//! | F | chunks in the first slots, [`FIRST`], allocated with the table |
+//! | b | bucket of chunk c >= F: floor(log2(floor(c / F))); bucket b holds the F 2^b chunks from F 2^b |
+//! | B | number of buckets, [`BUCKETS`]: chunks below F 2^B are stored |
 //!
-//! A chunk is computed by the caller's `fill` on first use and kept; a read of a stored chunk
-//! is two atomic loads (the bucket's and the chunk's `OnceLock`). The buckets double in size,
-//! so the table grows with the largest index asked for and needs no bound up front. A chunk
-//! past the last bucket is computed on every use and not kept. Since `fill` is a pure function
+//! A chunk is computed by the caller's `fill` on first use and kept. A read of one of the
+//! first F chunks is one atomic load (its slot's `OnceLock`), of a later one two (its bucket's
+//! too). The buckets double in size, allocated on first use, so the table grows with the
+//! largest index asked for and needs no bound up front. A chunk past the last bucket is not
+//! kept (the caller computes it for each use). Since `fill` is a pure function
 //! of the index, what a reader sees never depends on the order or the thread of earlier reads.
 
 use std::fmt;
 use std::sync::OnceLock;
 
-/// Number of buckets: chunks 0 ..= 2^16 - 2 are kept.
-pub const BUCKETS: usize = 16;
+/// Chunks in the first slots (with 64 cells of h = 5 s / 32 per chunk, the first 2.8 hours of
+/// the speed fluctuation).
+pub const FIRST: usize = 1024;
+/// Number of buckets after the first slots: chunks below F 2^10, about a million, are kept
+/// (the largest bucket has 2^19 slots, 12 MiB).
+pub const BUCKETS: usize = 10;
 
 /// The slots of one bucket, each a chunk once filled.
-type Bucket<T> = Box<[OnceLock<Box<T>>]>;
+type Bucket<T> = Box<[OnceLock<T>]>;
 
 /// The chunks of one table (see the module doc).
 pub struct Chunks<T> {
+    first: Bucket<T>,
     buckets: [OnceLock<Bucket<T>>; BUCKETS],
 }
 
@@ -30,37 +37,51 @@ impl<T> Chunks<T> {
     /// An empty table.
     pub fn new() -> Self {
         Self {
+            first: (0..FIRST).map(|_| OnceLock::new()).collect(),
             buckets: std::array::from_fn(|_| OnceLock::new()),
         }
     }
 
-    /// The bucket of chunk `c` and its place there (bucket indices past the table included).
+    /// The bucket of chunk `c` >= F and its place there (bucket indices past the table
+    /// included).
     #[inline]
     fn locate(c: usize) -> (usize, usize) {
-        let k = c + 1;
+        let k = c / FIRST;
         let b = (usize::BITS - 1 - k.leading_zeros()) as usize;
-        (b, k - (1 << b))
+        (b, c - (FIRST << b))
     }
 
-    /// `read` applied to chunk `c`, which `fill` computes if it is not stored yet (a chunk
-    /// past the table is computed for this call only).
+    /// Chunk `c`, which `fill` computes if it is not stored yet; `None` past the table (the
+    /// caller computes such a chunk itself). A chunk is kept in its slot, so a large one is
+    /// best a `Box`.
     #[inline]
-    pub fn with<R>(&self, c: usize, fill: impl FnOnce() -> T, read: impl FnOnce(&T) -> R) -> R {
+    pub fn get(&self, c: usize, fill: impl FnOnce() -> T) -> Option<&T> {
+        if let Some(slot) = self.first.get(c) {
+            return Some(slot.get_or_init(fill));
+        }
+        self.get_later(c, fill)
+    }
+
+    /// [`Self::get`] past the first slots.
+    #[cold]
+    #[inline(never)]
+    fn get_later(&self, c: usize, fill: impl FnOnce() -> T) -> Option<&T> {
         let (b, off) = Self::locate(c);
-        let Some(bucket) = self.buckets.get(b) else {
-            return read(&fill());
-        };
-        let slots = bucket.get_or_init(|| (0..1usize << b).map(|_| OnceLock::new()).collect());
-        read(slots[off].get_or_init(|| Box::new(fill())))
+        let bucket = self.buckets.get(b)?;
+        let slots = bucket.get_or_init(|| (0..FIRST << b).map(|_| OnceLock::new()).collect());
+        Some(slots[off].get_or_init(fill))
     }
 
     /// Number of chunks stored.
     pub fn stored(&self) -> usize {
-        self.buckets
-            .iter()
-            .filter_map(OnceLock::get)
-            .map(|s| s.iter().filter(|c| c.get().is_some()).count())
-            .sum()
+        let filled = |s: &Bucket<T>| s.iter().filter(|c| c.get().is_some()).count();
+        filled(&self.first)
+            + self
+                .buckets
+                .iter()
+                .filter_map(OnceLock::get)
+                .map(filled)
+                .sum::<usize>()
     }
 }
 
@@ -74,6 +95,13 @@ impl<T> Default for Chunks<T> {
 impl<T> Clone for Chunks<T> {
     fn clone(&self) -> Self {
         Self::new()
+    }
+}
+
+/// Two tables are always equal: each is a cache of a function that its owner defines.
+impl<T> PartialEq for Chunks<T> {
+    fn eq(&self, _: &Self) -> bool {
+        true
     }
 }
 
@@ -93,10 +121,10 @@ mod tests {
     #[test]
     fn buckets_tile_the_chunk_indices_without_gaps() {
         let mut next = (0, 0);
-        for c in 0..5000 {
+        for c in FIRST..FIRST * 20 {
             let (b, off) = Chunks::<u8>::locate(c);
             assert_eq!((b, off), next, "chunk {c}");
-            next = if off + 1 == 1 << b {
+            next = if off + 1 == FIRST << b {
                 (b + 1, 0)
             } else {
                 (b, off + 1)
@@ -105,22 +133,24 @@ mod tests {
     }
 
     #[test]
-    fn a_chunk_is_filled_once_and_one_past_the_table_every_time() {
+    fn a_chunk_is_filled_once_and_one_past_the_table_never() {
         let t = Chunks::new();
         let calls = Cell::new(0);
         let fill = |c: usize| {
             calls.set(calls.get() + 1);
             c * 10
         };
-        for _ in 0..3 {
-            assert_eq!(t.with(7, || fill(7), |x| *x), 70);
+        for c in [7, FIRST + 5] {
+            for _ in 0..3 {
+                assert_eq!(t.get(c, || fill(c)), Some(&(c * 10)));
+            }
         }
-        assert_eq!((calls.get(), t.stored()), (1, 1));
-        let past = (1 << BUCKETS) - 1;
-        for _ in 0..2 {
-            assert_eq!(t.with(past, || fill(past), |x| *x), past * 10);
-        }
-        assert_eq!((calls.get(), t.stored()), (3, 1));
+        assert_eq!((calls.get(), t.stored()), (2, 2));
+        let past = FIRST << BUCKETS;
+        assert_eq!(t.get(past - 1, || fill(past - 1)), Some(&((past - 1) * 10)));
+        assert_eq!((calls.get(), t.stored()), (3, 3));
+        assert_eq!(t.get(past, || fill(past)), None);
+        assert_eq!((calls.get(), t.stored()), (3, 3));
         assert_eq!(t.clone().stored(), 0);
     }
 }

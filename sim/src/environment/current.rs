@@ -26,7 +26,8 @@
 //! correlation time 10 min, nothing faster than a minute) stands for tidal and wind-driven
 //! changes over a mission; these three numbers are assumed, not measured.
 
-use super::spectral::{check_components, SpectralProcess};
+use super::spectral::{check_components, SpectralProcess, NODES_PER_PERIOD};
+use super::tabulated::Tabulated;
 use crate::validate::invalid;
 use crate::Result;
 use nalgebra::Vector3;
@@ -155,14 +156,15 @@ impl CurrentSpec {
         let north = SpectralProcess::draw(rng, sigma, tau, period, k);
         let east = SpectralProcess::draw(rng, sigma, tau, period, k);
         let down = SpectralProcess::draw(rng, self.vertical_sigma_mps, tau, period, k);
-        WaterCurrent {
-            mean_n: Vector3::new(
+        WaterCurrent::new(
+            Vector3::new(
                 magnitude * direction.cos(),
                 magnitude * direction.sin(),
                 0.0,
             ),
-            variation: [north, east, down],
-        }
+            [north, east, down],
+            period / NODES_PER_PERIOD as f64,
+        )
     }
 }
 
@@ -172,25 +174,43 @@ pub struct WaterCurrent {
     /// Mean current c_0 in NED [m/s].
     pub mean_n: Vector3<f64>,
     /// Slow variation per NED axis.
-    pub variation: [SpectralProcess; 3],
+    variation: [SpectralProcess; 3],
+    /// The three variations interpolated on one grid, evaluated together (a zero one is a
+    /// lane without terms).
+    table: Tabulated<3>,
 }
 
 impl WaterCurrent {
-    /// A constant current (no variation).
-    pub fn constant(mean_n: Vector3<f64>) -> Self {
+    /// The current of mean `mean_n` and variations `variation`, tabulated with step `step_s`.
+    fn new(mean_n: Vector3<f64>, variation: [SpectralProcess; 3], step_s: f64) -> Self {
+        let table = Tabulated::new(step_s, variation.each_ref().map(|p| p.terms().clone()));
         Self {
             mean_n,
-            variation: [(); 3].map(|_| SpectralProcess::zero()),
+            variation,
+            table,
         }
     }
 
-    /// The current and its first two time derivatives at `t` \[s\], NED [m/s, m/s^2, m/s^3].
+    /// A constant current (no variation).
+    pub fn constant(mean_n: Vector3<f64>) -> Self {
+        Self::new(mean_n, [(); 3].map(|_| SpectralProcess::zero()), 1.0)
+    }
+
+    /// The slow variation per NED axis.
+    pub fn variation(&self) -> &[SpectralProcess; 3] {
+        &self.variation
+    }
+
+    /// The current and its first two time derivatives at `t` \[s\], NED [m/s, m/s^2, m/s^3]:
+    /// c_0 plus each axis's variation as [`SpectralProcess::eval`] gives it (the three are
+    /// interpolated on one grid; the lanes' arithmetic is that of one process alone).
+    #[inline]
     pub fn eval(&self, t: f64) -> [Vector3<f64>; 3] {
-        let [n, e, d] = [0, 1, 2].map(|i| self.variation[i].eval(t));
+        let [x, x1, x2] = self.table.eval(t);
         [
-            self.mean_n + Vector3::new(n[0], e[0], d[0]),
-            Vector3::new(n[1], e[1], d[1]),
-            Vector3::new(n[2], e[2], d[2]),
+            self.mean_n + Vector3::from(x),
+            Vector3::from(x1),
+            Vector3::from(x2),
         ]
     }
 }

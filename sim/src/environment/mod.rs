@@ -15,6 +15,7 @@ pub mod current;
 mod hermite;
 pub mod spectral;
 pub mod speed;
+mod tabulated;
 
 pub use current::{CurrentSpec, WaterCurrent};
 pub use spectral::SpectralProcess;

@@ -38,11 +38,13 @@
 //! node from the sum and the nodes between by rotating each component's phasor
 //! exp(i (omega_k t_n + phi_k)) on by exp(i omega_k h), one complex multiplication per
 //! component and node (round-off grows by about one unit in the last place per node, and the
-//! next chunk starts afresh). Chunks are computed on first use and kept (the `chunks` module);
-//! a chunk is a pure function of its index, so the value at t does not depend on what was
-//! evaluated before, nor on threads. The cost per evaluation is one table look-up and three
-//! polynomials of degree at most 5, whatever K; the nodes add K complex multiplications per
-//! h (N / (shortest period) per second, 6.4 per second for a 5 s period).
+//! next chunk starts afresh; the `tabulated` module). Chunks are computed on first use and
+//! kept (the `chunks` module); a chunk is a pure function of its index, so the value at t does
+//! not depend on what was evaluated before, nor on threads. The cost per evaluation is one
+//! table look-up and three polynomials of degree at most 5, whatever K; the nodes add K
+//! complex multiplications per h (N / (shortest period) per second, 6.4 per second for a 5 s
+//! period). The current's three axes share one grid and are evaluated together, as three
+//! lanes of one table ([`super::current::WaterCurrent::eval`]).
 //!
 //! Error against the sum: |f^(6)| <= A sum_k omega_k^6, so the value is within
 //! A sum_k omega_k^6 h^6 / 46 080 (the Hermite remainder) and the k-th derivative within
@@ -52,25 +54,20 @@
 //! sqrt(2 K) (2 pi / N)^6 / 46 080 sigma = 7.0e-9 sigma for K = 16, N = 32, which changes the
 //! variance and the autocorrelation by under 2e-8 of sigma^2.
 
-use super::chunks::Chunks;
-use super::hermite::Quintic;
+use super::tabulated::Tabulated;
 use crate::validate::invalid;
 use crate::Result;
 use rand::Rng;
 use std::f64::consts::PI;
+use std::sync::OnceLock;
+
+pub use super::tabulated::CHUNK_CELLS;
 
 /// Largest number of spectral components of one process.
 pub const MAX_COMPONENTS: usize = 1024;
 
 /// Grid nodes per shortest period (h = shortest period / N).
 pub const NODES_PER_PERIOD: usize = 32;
-
-/// Cells per chunk, M: the nodes of a chunk are rotated on from its first node.
-pub const CHUNK_CELLS: usize = 64;
-
-/// Largest grid coordinate t / h the evaluation resolves (a cell index beyond it would lose
-/// the position in the cell to rounding).
-const MAX_GRID_COORDINATE: f64 = (1u64 << 52) as f64;
 
 /// Checks a component count (1 ..= [`MAX_COMPONENTS`]) for the field `field`.
 ///
@@ -87,41 +84,49 @@ pub fn check_components(field: &str, components: usize) -> Result<usize> {
     Ok(components)
 }
 
-/// The grid of a non-zero process: its step, the rotation of every component over one step,
-/// and the cells computed so far.
-#[derive(Clone, Debug)]
-struct Grid {
-    /// h \[s\].
-    step_s: f64,
-    /// 1 / h \[1/s\].
-    inv_step: f64,
-    /// (cos, sin) of omega_k h.
-    rotor: Vec<(f64, f64)>,
-    /// Chunk c holds the cells c M .. c M + M - 1.
-    chunks: Chunks<[Quintic; CHUNK_CELLS]>,
+/// The terms of a spectral sum.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub(super) struct Terms {
+    /// Amplitude of each component, A = sigma sqrt(2 / K).
+    pub amplitude: f64,
+    /// Angular frequencies omega_k \[rad/s\].
+    pub omega: Vec<f64>,
+    /// Phases phi_k \[rad\].
+    pub phase: Vec<f64>,
+}
+
+impl Terms {
+    /// The sum and its first two time derivatives at `t`, each term's (cos, sin) of its phase
+    /// handed to `visit`.
+    #[inline]
+    pub fn sum(&self, t: f64, mut visit: impl FnMut(f64, f64)) -> [f64; 3] {
+        let mut out = [0.0; 3];
+        for (w, p) in self.omega.iter().zip(&self.phase) {
+            let (s, c) = (w * t + p).sin_cos();
+            visit(c, s);
+            out[0] += c;
+            out[1] -= w * s;
+            out[2] -= w * w * c;
+        }
+        out.map(|x| x * self.amplitude)
+    }
 }
 
 /// One realisation of the band-limited Gauss-Markov process.
 #[derive(Clone, Debug)]
 pub struct SpectralProcess {
-    /// Amplitude of each component, sigma sqrt(2 / K).
-    amplitude: f64,
-    /// Angular frequencies omega_k \[rad/s\].
-    omega: Vec<f64>,
-    /// Phases phi_k \[rad\].
-    phase: Vec<f64>,
-    /// The interpolation grid (`None` for the zero process).
-    grid: Option<Grid>,
+    /// The spectral sum.
+    terms: Terms,
+    /// Its grid step h \[s\] (0 for the zero process).
+    step_s: f64,
+    /// Its interpolant, made on first use.
+    table: OnceLock<Tabulated<1>>,
 }
 
-/// Two realisations are equal when their components and grid steps are (the cells computed
-/// so far are a cache).
+/// Two realisations are equal when their sums and grids are (the interpolant is a cache).
 impl PartialEq for SpectralProcess {
     fn eq(&self, other: &Self) -> bool {
-        self.amplitude == other.amplitude
-            && self.omega == other.omega
-            && self.phase == other.phase
-            && self.grid.as_ref().map(|g| g.step_s) == other.grid.as_ref().map(|g| g.step_s)
+        self.terms == other.terms && self.step_s == other.step_s
     }
 }
 
@@ -148,45 +153,47 @@ impl SpectralProcess {
             omega.push(beta * (u * span).tan());
             phase.push(2.0 * PI * rng.random::<f64>());
         }
-        let step_s = shortest_period_s / NODES_PER_PERIOD as f64;
-        let rotor = omega
-            .iter()
-            .map(|w| {
-                let (s, c) = (w * step_s).sin_cos();
-                (c, s)
-            })
-            .collect();
-        Self {
+        let terms = Terms {
             amplitude: sigma * (2.0 / components as f64).sqrt(),
             omega,
             phase,
-            grid: Some(Grid {
-                step_s,
-                inv_step: 1.0 / step_s,
-                rotor,
-                chunks: Chunks::new(),
-            }),
+        };
+        Self {
+            terms,
+            step_s: shortest_period_s / NODES_PER_PERIOD as f64,
+            table: OnceLock::new(),
         }
     }
 
     /// The zero process.
     pub fn zero() -> Self {
         Self {
-            amplitude: 0.0,
-            omega: Vec::new(),
-            phase: Vec::new(),
-            grid: None,
+            terms: Terms::default(),
+            step_s: 0.0,
+            table: OnceLock::new(),
         }
     }
 
     /// Whether this is the zero process.
     pub fn is_zero(&self) -> bool {
-        self.omega.is_empty()
+        self.terms.omega.is_empty()
     }
 
     /// The grid step h \[s\] (`None` for the zero process).
     pub fn grid_step_s(&self) -> Option<f64> {
-        self.grid.as_ref().map(|g| g.step_s)
+        (!self.is_zero()).then_some(self.step_s)
+    }
+
+    /// The terms of the sum (for tabulating several processes on one grid).
+    pub(super) fn terms(&self) -> &Terms {
+        &self.terms
+    }
+
+    /// The sum on its grid (the zero process on any grid: it has no terms).
+    #[cold]
+    fn tabulated(&self) -> Tabulated<1> {
+        let step_s = if self.is_zero() { 1.0 } else { self.step_s };
+        Tabulated::new(step_s, [self.terms.clone()])
     }
 
     /// The process the truth is built on, with its first two time derivatives, at `t` \[s\]:
@@ -195,89 +202,16 @@ impl SpectralProcess {
     /// `t`, or one beyond 2^52 grid steps, gives NaN.
     #[inline]
     pub fn eval(&self, t: f64) -> [f64; 3] {
-        let Some(g) = &self.grid else {
-            return [0.0; 3];
-        };
-        let u = t * g.inv_step;
-        if !(0.0..MAX_GRID_COORDINATE).contains(&u) {
-            return self.eval_outside(u);
-        }
-        // u >= 0: the cast is the floor
-        let i = u as usize;
-        let s = u - i as f64;
-        let (c, j) = (i / CHUNK_CELLS, i % CHUNK_CELLS);
-        g.chunks.with(
-            c,
-            || self.chunk(c as i64),
-            |cells| cells[j].jet(s, g.inv_step),
-        )
-    }
-
-    /// [`Self::eval`] at a negative grid coordinate `u` (its chunk computed for this call).
-    #[cold]
-    fn eval_outside(&self, u: f64) -> [f64; 3] {
-        let Some(g) = &self.grid else {
-            return [0.0; 3];
-        };
-        let i = u.floor();
-        if i.is_nan() || i.abs() >= MAX_GRID_COORDINATE {
-            return [f64::NAN; 3];
-        }
-        let (c, j) = (
-            (i as i64).div_euclid(CHUNK_CELLS as i64),
-            (i as i64).rem_euclid(CHUNK_CELLS as i64),
-        );
-        self.chunk(c)[j as usize].jet(u - i, g.inv_step)
+        // the zero process's table has no terms: its cells are zero
+        let table = self.table.get_or_init(|| self.tabulated());
+        let [[x], [x1], [x2]] = table.eval(t);
+        [x, x1, x2]
     }
 
     /// The spectral sum x(t) and its first two time derivatives at `t` \[s\], term by term
     /// (K sines and cosines): what [`Self::eval`] interpolates.
     pub fn spectral_sum(&self, t: f64) -> [f64; 3] {
-        self.node(t, |_, _| ())
-    }
-
-    /// The spectral sum at `t`, handing each component's (cos, sin) of its phase to `visit`.
-    #[inline]
-    fn node(&self, t: f64, mut visit: impl FnMut(f64, f64)) -> [f64; 3] {
-        let mut out = [0.0; 3];
-        for (w, p) in self.omega.iter().zip(&self.phase) {
-            let (s, c) = (w * t + p).sin_cos();
-            visit(c, s);
-            out[0] += c;
-            out[1] -= w * s;
-            out[2] -= w * w * c;
-        }
-        out.map(|x| x * self.amplitude)
-    }
-
-    /// The cells of chunk `c`: the nodes c M and (c + 1) M by the spectral sum, the nodes
-    /// between by rotating each component's phasor on by omega_k h per node.
-    fn chunk(&self, c: i64) -> [Quintic; CHUNK_CELLS] {
-        let Some(g) = &self.grid else {
-            return [Quintic::ZERO; CHUNK_CELLS];
-        };
-        let m = CHUNK_CELLS as i64;
-        let mut phasor = Vec::with_capacity(self.omega.len());
-        let mut prev = self.node((c * m) as f64 * g.step_s, |c, s| phasor.push((c, s)));
-        let mut cells = [Quintic::ZERO; CHUNK_CELLS];
-        for (j, cell) in cells.iter_mut().enumerate() {
-            let next = if j + 1 == CHUNK_CELLS {
-                self.node((c * m + m) as f64 * g.step_s, |_, _| ())
-            } else {
-                let mut out = [0.0; 3];
-                for ((z, r), w) in phasor.iter_mut().zip(&g.rotor).zip(&self.omega) {
-                    let (c, s) = (z.0 * r.0 - z.1 * r.1, z.1 * r.0 + z.0 * r.1);
-                    *z = (c, s);
-                    out[0] += c;
-                    out[1] -= w * s;
-                    out[2] -= w * w * c;
-                }
-                out.map(|x| x * self.amplitude)
-            };
-            *cell = Quintic::between(prev, next, g.step_s);
-            prev = next;
-        }
-        cells
+        self.terms.sum(t, |_, _| ())
     }
 }
 
@@ -324,7 +258,8 @@ mod tests {
         ] {
             let p = process(seed, sigma, tau, period, k);
             let h = p.grid_step_s().expect("non-zero");
-            let moment = |n: i32| p.amplitude * p.omega.iter().map(|w| w.powi(n)).sum::<f64>();
+            let moment =
+                |n: i32| p.terms.amplitude * p.terms.omega.iter().map(|w| w.powi(n)).sum::<f64>();
             let m6 = moment(6);
             let bound = [
                 m6 * h.powi(6) / 46_080.0 + 1e-14 * moment(0),
@@ -368,7 +303,8 @@ mod tests {
     fn the_interpolant_takes_the_spectral_sum_at_the_nodes() {
         let p = process(4, 0.02, 600.0, 60.0, 16);
         let h = p.grid_step_s().expect("non-zero");
-        let scale = [0, 1, 2].map(|n| p.amplitude * p.omega.iter().map(|w| w.powi(n)).sum::<f64>());
+        let scale = [0, 1, 2]
+            .map(|n| p.terms.amplitude * p.terms.omega.iter().map(|w| w.powi(n)).sum::<f64>());
         for n in 0..300 {
             let t = n as f64 * h;
             let (got, want) = (p.eval(t), p.spectral_sum(t));
@@ -390,8 +326,8 @@ mod tests {
     fn the_interpolant_is_twice_continuously_differentiable_across_cells_and_chunks() {
         let p = process(5, 0.01, 30.0, 5.0, 16);
         let h = p.grid_step_s().expect("non-zero");
-        let scale =
-            [0, 1, 2, 3].map(|n| p.amplitude * p.omega.iter().map(|w| w.powi(n)).sum::<f64>());
+        let scale = [0, 1, 2, 3]
+            .map(|n| p.terms.amplitude * p.terms.omega.iter().map(|w| w.powi(n)).sum::<f64>());
         for n in [-(CHUNK_CELLS as i64), -1, 0, 1, 63, 64, 65, 128, 6400] {
             let t = n as f64 * h;
             let (lo, hi) = (p.eval(t - 1e-9), p.eval(t + 1e-9));

@@ -144,6 +144,7 @@ pub struct SpeedVariation {
 
 impl SpeedVariation {
     /// The multiplier k (1 + e(t)) and its first two time derivatives at `t`.
+    #[inline]
     pub fn eval(&self, t: f64) -> [f64; 3] {
         let [e, e1, e2] = self.fluctuation.eval(t);
         [self.factor * (1.0 + e), self.factor * e1, self.factor * e2]
