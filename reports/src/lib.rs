@@ -67,7 +67,8 @@
 // - drawing: theme, marks, axis, paint, legend, and chart (the `Chart`
 //   trait and the render pipeline)
 // - chart kinds: line_chart, bar_chart, trajectory, then figure (any kind)
-// - documents: html, table, report; svg_check reads rendered SVGs
+// - documents: html, table (and table_width, its width in HTML), report; svg_check reads
+//   rendered SVGs
 mod atomic;
 mod axis;
 mod bar_chart;
@@ -89,6 +90,7 @@ mod report;
 mod style;
 pub mod svg_check;
 mod table;
+mod table_width;
 mod theme;
 mod trajectory;
 
@@ -107,4 +109,5 @@ pub use style::{
     MIN_SERIES_DELTA_E, PALETTE, PAPER_TINT,
 };
 pub use table::{relative_diff_pct, Cell, Table, MISSING};
+pub use table_width::{CONTENT_WIDTH_PX, TABLE_FONT_PX};
 pub use trajectory::{TrajectoryPlot, EAST_LABEL, NORTH_LABEL};

@@ -70,8 +70,8 @@ impl Cell {
             Cell::Text(s) => s.clone(),
             Cell::Number { value, decimals } => format!("{value:.decimals$}"),
             Cell::Missing => MISSING.to_string(),
-            Cell::Compare { ours, .. } => {
-                let main = ours.map_or_else(|| MISSING.to_string(), |v| self.fmt_ours(v));
+            Cell::Compare { .. } => {
+                let main = self.ours_text();
                 match self.reference_text() {
                     Some(r) => format!("{main} ({r})"),
                     None => main,
@@ -89,8 +89,18 @@ impl Cell {
         }
     }
 
+    /// Our value of a compare cell as shown (`—` without one).
+    pub(crate) fn ours_text(&self) -> String {
+        match self {
+            Cell::Compare { ours, .. } => {
+                ours.map_or_else(|| MISSING.to_string(), |v| self.fmt_ours(v))
+            }
+            _ => self.display(),
+        }
+    }
+
     /// For a compare cell with a paper value: `paper 5.0, +0.4 %`.
-    fn reference_text(&self) -> Option<String> {
+    pub(crate) fn reference_text(&self) -> Option<String> {
         let Cell::Compare { ours, paper, .. } = self else {
             return None;
         };
