@@ -85,8 +85,11 @@ fn reproduce_on_a_reduced_profile_writes_every_table_figure_and_the_html() {
     }
     let crossval = fs::read_to_string(out.join("tables/crossval.md")).unwrap();
     assert!(crossval.contains("Best floor") && crossval.contains("train-mean"));
+    // a failed cell carries a mark, the reason stands once under the table with its runs
     assert!(
-        rosbot.contains("| MoRPI-A | failed: no periodic peaks"),
+        rosbot.contains("| MoRPI-A | failed |")
+            && rosbot.contains("Failed: MoRPI-A on ")
+            && rosbot.contains("no periodic peaks"),
         "MoRPI-A on the robot must be a failed cell:\n{rosbot}"
     );
     let auv = fs::read_to_string(out.join("tables/auv.md")).unwrap();

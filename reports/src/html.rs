@@ -4,9 +4,13 @@
 use crate::escape::escape_html;
 
 /// Inline style sheet: no external fonts or resources. Tables are set
-/// compact (smaller font, header cells that wrap, the paper's value on a
-/// line beneath ours) so they fit the 1040 px column; a table that still
-/// does not scrolls inside its own `div.table-wrap`, never the page.
+/// compact (smaller font, header cells that wrap between words, the paper's
+/// value on a line beneath ours) so they fit the 1040 px column; a table
+/// that still does not scrolls inside its own `div.table-wrap`, never the
+/// page. Header words are not broken to squeeze a column (`break-word`, not
+/// `anywhere`, which lets a table shrink a header to one letter a line):
+/// a table too wide for its words is one to lay out otherwise
+/// ([`crate::Table::estimated_width_px`]).
 pub(crate) const CSS: &str = "\
 body{font-family:-apple-system,'Segoe UI','DejaVu Sans',Helvetica,Arial,sans-serif;\
 color:#222;background:#fff;max-width:1040px;margin:2em auto;padding:0 1.2em;line-height:1.5}\
@@ -18,7 +22,7 @@ div.table-wrap{max-width:100%;overflow-x:auto;margin:1em 0}\
 table{border-collapse:collapse;font-size:.84em;line-height:1.3;max-width:100%}\
 caption{caption-side:top;text-align:left;font-weight:600;padding:.3em 0;font-size:1.1em}\
 th,td{border:1px solid #bbb;padding:.25em .4em;vertical-align:top}\
-th{background:#f0f0f0;text-align:left;white-space:normal;overflow-wrap:anywhere;hyphens:auto}\
+th{background:#f0f0f0;text-align:left;white-space:normal;overflow-wrap:break-word;hyphens:auto}\
 td{overflow-wrap:break-word}\
 td.num{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}\
 td.missing{color:#999;text-align:center}\
