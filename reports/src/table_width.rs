@@ -91,9 +91,10 @@ fn segments(text: &str) -> Vec<String> {
     out
 }
 
-/// The width a cell's content needs \[px\] with every line of it unbroken: the value on one
-/// line, the paper's value (if any) on its own smaller line.
-fn cell_content_px(cell: &Cell) -> f64 {
+/// The width a cell's content needs \[px\]: a value on one line (numbers never wrap), the
+/// paper's value (if any) on its own smaller line; text on one line where `whole` (a row
+/// label), else its longest unbreakable piece (it wraps between words).
+fn cell_content_px(cell: &Cell, whole: bool) -> f64 {
     match cell {
         Cell::Compare { .. } => {
             let main = cell.ours_text();
@@ -102,6 +103,10 @@ fn cell_content_px(cell: &Cell) -> f64 {
             });
             text_width_px(&main, TABLE_FONT_PX).max(r)
         }
+        Cell::Text(s) if !whole => segments(s)
+            .iter()
+            .map(|p| text_width_px(p, TABLE_FONT_PX))
+            .fold(0.0, f64::max),
         _ => text_width_px(&cell.display(), TABLE_FONT_PX),
     }
 }
@@ -115,10 +120,11 @@ fn header_content_px(header: &str) -> f64 {
 }
 
 impl Table {
-    /// The width \[px\] the table needs in a report's HTML with every body cell on one line
-    /// (headers may wrap between words): the sum over columns of the widest cell, padding and
-    /// borders included. A table wider than [`CONTENT_WIDTH_PX`] by this estimate wraps its
-    /// row labels and values, or overflows the column.
+    /// The width \[px\] the table needs in a report's HTML with no value wrapped, its row
+    /// labels (the first column) on one line, and other text and the headers wrapped only
+    /// between words: the sum over columns of the widest cell, padding and borders included.
+    /// A table wider than [`CONTENT_WIDTH_PX`] by this estimate breaks its row labels over
+    /// lines, or words, or overflows the column.
     pub fn estimated_width_px(&self) -> f64 {
         let pad_px = PADDING_EM * TABLE_FONT_PX;
         let columns: f64 = self
@@ -130,7 +136,7 @@ impl Table {
                     .rows
                     .iter()
                     .filter_map(|r| r.get(c))
-                    .map(cell_content_px)
+                    .map(|cell| cell_content_px(cell, c == 0))
                     .fold(0.0, f64::max);
                 header_content_px(header).max(body) + pad_px + BORDER_PX
             })
@@ -197,6 +203,17 @@ mod tests {
             .unwrap();
         assert!((10..25).contains(&fit), "{fit} value columns fit");
         assert!(!table(fit + 1).fits_column());
+    }
+
+    #[test]
+    fn a_row_label_stays_on_one_line_and_other_text_wraps_between_words() {
+        let text = "+12 % (paper +10.5 %)";
+        let t = Table::new("t", vec!["a".into(), "b".into()])
+            .with_row(vec![Cell::text(text), Cell::text(text)]);
+        let pad = PADDING_EM * TABLE_FONT_PX + 1.0;
+        let whole = text_width_px(text, TABLE_FONT_PX);
+        let piece = text_width_px("(paper", TABLE_FONT_PX);
+        assert!((t.estimated_width_px() - (whole + piece + 2.0 * pad + 1.0)).abs() < 1e-9);
     }
 
     #[test]
