@@ -269,9 +269,17 @@ fn a_benchmark_of_many_imported_runs_turns_its_tables_and_fits_the_page() {
 
     // rendered at 1400 px in headless Chromium (when installed), no table is wider than the
     // content column: scripts/screenshot-report.sh exits non-zero naming the widest one
+    // PIDR_SCREENSHOTS=DIR keeps the screenshots, and the report's Markdown, in DIR to look at
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scripts/screenshot-report.sh");
-    let shots = std::env::var_os("PIDR_SCREENSHOTS")
-        .map_or_else(|| root.path().join("screenshots"), Into::into);
+    let keep = std::env::var_os("PIDR_SCREENSHOTS").map(std::path::PathBuf::from);
+    let shots = keep
+        .clone()
+        .unwrap_or_else(|| root.path().join("screenshots"));
+    if let Some(dir) = &keep {
+        fs::create_dir_all(dir).unwrap();
+        fs::copy(out.join("report.md"), dir.join("report.md")).unwrap();
+        fs::copy(out.join("tables/benchmark.md"), dir.join("benchmark.md")).unwrap();
+    }
     let o = std::process::Command::new("bash")
         .arg(&script)
         .arg(&out)

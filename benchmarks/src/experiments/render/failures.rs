@@ -92,6 +92,11 @@ pub fn notes_paragraph(part: &PartResults, s: Section) -> Section {
                 let runs = compress(&g.runs, &all);
                 if g.runs.len() == 1 {
                     format!("{} on {runs}: {}", g.method, g.first.reason)
+                } else if g.runs.len() == all.len() {
+                    format!(
+                        "{} on {runs}; on {}: {}",
+                        g.method, g.first.trajectory, g.first.reason
+                    )
                 } else {
                     format!(
                         "{} on {runs} ({} runs); on {}: {}",
