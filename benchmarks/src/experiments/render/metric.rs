@@ -153,19 +153,22 @@ fn average(group: &Group, method: &str, metric: &Metric) -> Option<f64> {
 }
 
 /// The improvement cell of `method`: the relative change of its average against PiDR-EKF's
-/// in % (TDE, a percentage, by percentage points), with the paper's beside it.
+/// in % (a metric that is itself a percentage, TDE or drift, by percentage points), with the
+/// paper's beside it.
 fn improvement(group: &Group, paper: &MainTable, method: &str, metric: &Metric) -> Cell {
     let key = metric.id;
+    // a metric in % (TDE, drift) changes by percentage points
+    let percent = metric.unit == "%";
     let (avg, ekf) = (
         average(group, method, metric),
         average(group, names::PIDR_EKF, metric),
     );
     let imp = match (avg, ekf) {
-        (Some(a), Some(k)) if method != names::PIDR_EKF && key == "tde_pct" => Some(a - k),
+        (Some(a), Some(k)) if method != names::PIDR_EKF && percent => Some(a - k),
         (Some(a), Some(k)) if method != names::PIDR_EKF && a > 0.0 => Some((a - k) / a * 100.0),
         _ => None,
     };
-    if key == "tde_pct" {
+    if percent {
         // a difference of percentages is not comparable with the paper's ratio
         return Cell::text(imp.map_or_else(|| "—".to_string(), |v| format!("{v:+.1} pp")));
     }
