@@ -164,7 +164,8 @@ mod tests {
             assert!((g.p_n - fix(g.t).p_n).norm() < 1e-12);
             assert!((g.euler().yaw - 0.1 * g.t).abs() < 1e-12);
         }
-        assert_eq!(r.last, 393);
+        // the last fix at 3.923 s goes to 3.92 s, inside the span
+        assert_eq!(r.last, 392);
     }
 
     #[test]

@@ -107,10 +107,14 @@ fn a_dot_export_imports_to_the_native_solution_and_positions_only_get_an_attitud
     let shipped =
         std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/xsens-dot.toml"))
             .unwrap();
-    let map = shipped.replace(
-        "time_offset_s = 0.0",
-        &format!("time_offset_s = {REFERENCE_LAG_S}"),
-    );
+    // the conversion alone: the static window's gyro bias is not removed here (that it is by
+    // default is checked at the end)
+    let map = shipped
+        .replace(
+            "time_offset_s = 0.0",
+            &format!("time_offset_s = {REFERENCE_LAG_S}"),
+        )
+        .replace("calibrate_gyro = true", "calibrate_gyro = false");
     assert_ne!(map, shipped);
     std::fs::write(root.path().join("map.toml"), &map).unwrap();
     let rec = format!("R={},{}", p("dot.csv"), p("ref.csv"));
@@ -223,4 +227,45 @@ fn a_dot_export_imports_to_the_native_solution_and_positions_only_get_an_attitud
         "{err}"
     );
     assert!(!root.path().join("imp3").exists());
+
+    // the shipped map removes the gyro bias of the 3 s at rest and says so in dataset.toml;
+    // the simulated DOT's white noise is read back from that window
+    let calibrated = shipped.replace(
+        "time_offset_s = 0.0",
+        &format!("time_offset_s = {REFERENCE_LAG_S}"),
+    );
+    std::fs::write(root.path().join("map4.toml"), calibrated).unwrap();
+    let (ok, err) = run(&[
+        "import",
+        "--map",
+        &p("map4.toml"),
+        "--recording",
+        &rec,
+        "--platform",
+        "robot",
+        "--out",
+        &p("imp4"),
+    ]);
+    assert!(ok, "{err}");
+    let d: toml::Table =
+        toml::from_str(&std::fs::read_to_string(root.path().join("imp4/dataset.toml")).unwrap())
+            .unwrap();
+    let t = d["trajectories"][0].as_table().unwrap();
+    let w = t["import"]["static_window_s"].as_array().unwrap();
+    assert!(w[1].as_float().unwrap() > 2.0, "static window {w:?}");
+    assert_eq!(
+        t["import"]["gyro_bias_removed_deg_per_s"]
+            .as_array()
+            .unwrap()
+            .len(),
+        3
+    );
+    // 3 s at tau = 0.75 s: a few degrees of freedom, so a factor of 2 either way
+    let na = t["imu_figures"]["accel_noise_density_ug_per_rthz"]
+        .as_float()
+        .unwrap();
+    assert!(
+        (60.0..240.0).contains(&na),
+        "accelerometer noise {na} ug/sqrt(Hz), preset 120"
+    );
 }

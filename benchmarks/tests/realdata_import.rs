@@ -31,10 +31,9 @@ fn realdata() -> Option<PathBuf> {
 
 /// The shipped DOT map with only `axes`, the reference columns and the offset edited.
 fn dot_map(axes: &str, reference: &[(&str, &str)]) -> String {
-    let shipped = std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/xsens-dot.toml"),
-    )
-    .unwrap();
+    let shipped =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/xsens-dot.toml"))
+            .unwrap();
     let mut m = shipped.replace(r#"axes = ["x", "-y", "-z"]"#, axes);
     for (from, to) in reference {
         m = m.replace(from, to);
@@ -59,7 +58,9 @@ fn entry<'a>(d: &'a toml::Table, name: &str) -> &'a toml::Table {
 
 fn f(t: &toml::Table, table: &str, key: &str) -> f64 {
     let v = &t[table][key];
-    v.as_float().or_else(|| v.as_integer().map(|i| i as f64)).unwrap()
+    v.as_float()
+        .or_else(|| v.as_integer().map(|i| i as f64))
+        .unwrap()
 }
 
 fn wrap_deg(a: f64) -> f64 {
@@ -75,8 +76,14 @@ fn realdata_dot_exports_import_with_the_shipped_map_and_auto_offset() {
         &[
             (r#"time_column = "t_s""#, r#"time_column = "time_s""#),
             ("time_offset_s = 0.0", r#"time_offset_s = "auto""#),
-            ("velocity_columns = [\"v_north_mps\", \"v_east_mps\", \"v_down_mps\"]\n", ""),
-            ("attitude_columns = [\"roll_rad\", \"pitch_rad\", \"yaw_rad\"]\n", ""),
+            (
+                "velocity_columns = [\"v_north_mps\", \"v_east_mps\", \"v_down_mps\"]\n",
+                "",
+            ),
+            (
+                "attitude_columns = [\"roll_rad\", \"pitch_rad\", \"yaw_rad\"]\n",
+                "",
+            ),
         ],
     );
     std::fs::write(root.path().join("map.toml"), map).unwrap();
@@ -110,16 +117,31 @@ fn realdata_dot_exports_import_with_the_shipped_map_and_auto_offset() {
     for (name, roll, pitch) in [("g_4", -1.0, 4.5), ("g_5", 8.6, -2.4)] {
         let e = entry(&d, name);
         let start = f(e, "import", "reference_start_s");
-        assert!((start - 76.3).abs() < 0.4, "{name}: reference starts at {start} s");
+        assert!(
+            (start - 76.3).abs() < 0.4,
+            "{name}: reference starts at {start} s"
+        );
         assert_eq!(e["import"]["time_offset_source"].as_str(), Some("auto"));
         assert!(f(e, "import", "time_offset_correlation") > 0.8);
         let r2 = f(e, "import", "time_offset_runner_up_correlation");
-        assert!(r2 < 0.8 * f(e, "import", "time_offset_correlation"), "{name}: runner-up {r2}");
+        assert!(
+            r2 < 0.8 * f(e, "import", "time_offset_correlation"),
+            "{name}: runner-up {r2}"
+        );
         assert_eq!(f(e, "import", "zero_packets_dropped"), 1.0);
-        assert!((f(e, "import", "roll_deg") - roll).abs() < 0.5, "{name}: roll");
-        assert!((f(e, "import", "pitch_deg") - pitch).abs() < 0.5, "{name}: pitch");
+        assert!(
+            (f(e, "import", "roll_deg") - roll).abs() < 0.5,
+            "{name}: roll"
+        );
+        assert!(
+            (f(e, "import", "pitch_deg") - pitch).abs() < 0.5,
+            "{name}: pitch"
+        );
         let w = e["import"]["static_window_s"].as_array().unwrap();
-        assert!(w[1].as_float().unwrap() > 70.0, "{name}: static window {w:?}");
+        assert!(
+            w[1].as_float().unwrap() > 70.0,
+            "{name}: static window {w:?}"
+        );
     }
     // the circular mean of (RTK course minus integrated gyro yaw) over the first metres: 68.1
     // deg on g_4 (measured for the issue); DOT 5 sits on the same plate
@@ -128,8 +150,14 @@ fn realdata_dot_exports_import_with_the_shipped_map_and_auto_offset() {
     let g4 = entry(&d, "g_4");
     let na = f(g4, "imu_figures", "accel_noise_density_ug_per_rthz");
     let ng = f(g4, "imu_figures", "gyro_noise_density_deg_per_s_per_rthz");
-    assert!((70.0..210.0).contains(&na), "g_4 accelerometer noise {na} ug/sqrt(Hz)");
-    assert!((0.0025..0.012).contains(&ng), "g_4 gyro noise {ng} deg/s/sqrt(Hz)");
+    assert!(
+        (70.0..210.0).contains(&na),
+        "g_4 accelerometer noise {na} ug/sqrt(Hz)"
+    );
+    assert!(
+        (0.0025..0.012).contains(&ng),
+        "g_4 gyro noise {ng} deg/s/sqrt(Hz)"
+    );
 }
 
 #[test]
@@ -145,8 +173,14 @@ fn realdata_car_drives_import_with_their_glitch_packet_dropped() {
                 r#"position_columns = ["north_m", "east_m", "down_m"]"#,
                 r#"position_columns = ["lat_deg", "lon_deg", "height_m"]"#,
             ),
-            ("velocity_columns = [\"v_north_mps\", \"v_east_mps\", \"v_down_mps\"]\n", ""),
-            ("attitude_columns = [\"roll_rad\", \"pitch_rad\", \"yaw_rad\"]\n", ""),
+            (
+                "velocity_columns = [\"v_north_mps\", \"v_east_mps\", \"v_down_mps\"]\n",
+                "",
+            ),
+            (
+                "attitude_columns = [\"roll_rad\", \"pitch_rad\", \"yaw_rad\"]\n",
+                "",
+            ),
         ],
     );
     std::fs::write(root.path().join("map.toml"), map).unwrap();
@@ -169,7 +203,12 @@ fn realdata_car_drives_import_with_their_glitch_packet_dropped() {
         ));
     }
     let out = root.path().join("car");
-    args.extend(["--platform".into(), "robot".into(), "--out".into(), out.display().to_string()]);
+    args.extend([
+        "--platform".into(),
+        "robot".into(),
+        "--out".into(),
+        out.display().to_string(),
+    ]);
     let refs: Vec<&str> = args.iter().map(String::as_str).collect();
     let (ok, err) = run(&refs);
     assert!(ok, "{err}");
@@ -179,7 +218,10 @@ fn realdata_car_drives_import_with_their_glitch_packet_dropped() {
         let x = &facts[t];
         let yaw = f(e, "import", "initial_yaw_deg");
         let want = x["initial_yaw_deg"].as_f64().unwrap();
-        assert!(wrap_deg(yaw - want).abs() < 2.0, "{t}: initial yaw {yaw}, facts {want}");
+        assert!(
+            wrap_deg(yaw - want).abs() < 2.0,
+            "{t}: initial yaw {yaw}, facts {want}"
+        );
         for (key, fact) in [("roll_deg", "roll0_deg"), ("pitch_deg", "pitch0_deg")] {
             let got = f(e, "import", key);
             let want = x[fact].as_f64().unwrap();
@@ -227,8 +269,9 @@ const ALL_METHODS: &str =
     "ins-2d,ins-3d,morpi-a,morpi-g,ekf-nhc,morpi-pinn,pidr,pidr-ekf,pidr-window-ekf";
 
 /// Imports the training runs `names` of `realdata/<set>/train` and benchmarks every
-/// leave-one-out split with the tiny profile; every method has a number on every fold.
-fn leave_one_out(set: &str, names: &[&str]) {
+/// leave-one-out split with the tiny profile; every method has a number on every fold but those
+/// of `cannot`, each with the reason it must fail for.
+fn leave_one_out(set: &str, names: &[&str], cannot: &[(&str, &str)]) {
     let Some(rd) = realdata() else { return };
     let root = tempfile::tempdir().unwrap();
     let p = |n: &str| root.path().join(n).display().to_string();
@@ -244,7 +287,12 @@ fn leave_one_out(set: &str, names: &[&str]) {
             dir.join(format!("{n}.gt.csv")).display()
         ));
     }
-    args.extend(["--platform".into(), "robot".into(), "--out".into(), p("data")]);
+    args.extend([
+        "--platform".into(),
+        "robot".into(),
+        "--out".into(),
+        p("data"),
+    ]);
     let refs: Vec<&str> = args.iter().map(String::as_str).collect();
     let (ok, err) = run(&refs);
     assert!(ok, "{err}");
@@ -252,8 +300,17 @@ fn leave_one_out(set: &str, names: &[&str]) {
         let split = format!("loo-{n}");
         let out = p(&split);
         let (ok, err) = run(&[
-            "benchmark", "--dataset", &p("data"), "--split", &split, "--profile", &p("tiny.toml"),
-            "--methods", ALL_METHODS, "--out", &out,
+            "benchmark",
+            "--dataset",
+            &p("data"),
+            "--split",
+            &split,
+            "--profile",
+            &p("tiny.toml"),
+            "--methods",
+            ALL_METHODS,
+            "--out",
+            &out,
         ]);
         assert!(ok, "{split}: {err}");
         let study: serde_json::Value = serde_json::from_str(
@@ -261,8 +318,15 @@ fn leave_one_out(set: &str, names: &[&str]) {
         )
         .unwrap();
         let group = &study["parts"][0]["groups"][0];
-        let failures = group["failures"].as_array().unwrap();
-        assert!(failures.is_empty(), "{set} {split}: failed cells {failures:?}");
+        for f in group["failures"].as_array().unwrap() {
+            let (m, why) = (f["method"].as_str().unwrap(), f.to_string());
+            assert!(
+                cannot
+                    .iter()
+                    .any(|(c, reason)| *c == m && why.contains(reason)),
+                "{set} {split}: {m} failed: {why}"
+            );
+        }
         let scored: Vec<&str> = group["evaluations"]
             .as_array()
             .unwrap()
@@ -270,20 +334,40 @@ fn leave_one_out(set: &str, names: &[&str]) {
             .map(|e| e["method"].as_str().unwrap())
             .collect();
         for id in [
-            "2D INS", "3D INS", "MoRPI-A", "MoRPI-G", "EKF-NHC", "MoRPI-PINN", "PiDR", "PiDR-EKF",
-            "PiDR-window-EKF", "stay-at-start", "train-mean", "motion-prior",
+            "2D INS",
+            "3D INS",
+            "MoRPI-A",
+            "MoRPI-G",
+            "EKF-NHC",
+            "MoRPI-PINN",
+            "PiDR",
+            "PiDR-EKF",
+            "PiDR-window-EKF",
+            "stay-at-start",
+            "train-mean",
+            "motion-prior",
         ] {
-            assert!(scored.contains(&id), "{set} {split}: no number for {id}: {scored:?}");
+            if cannot.iter().all(|(c, _)| *c != id) {
+                assert!(
+                    scored.contains(&id),
+                    "{set} {split}: no number for {id}: {scored:?}"
+                );
+            }
         }
     }
 }
 
 #[test]
 fn realdata_rc_car_training_runs_leave_one_out_every_method_scored() {
-    leave_one_out("morpinet", &["a", "j", "k", "n"]);
+    leave_one_out("morpinet", &["a", "j", "k", "n"], &[]);
 }
 
 #[test]
 fn realdata_car_drives_leave_one_out_every_method_scored() {
-    leave_one_out("wid-car", &["trial02", "trial08", "trial09"]);
+    // a car does not weave: its yaw rate has no strides for MoRPI-G's reference rules
+    leave_one_out(
+        "wid-car",
+        &["trial02", "trial08", "trial09"],
+        &[("MoRPI-G", "no periodic peaks in w_z")],
+    );
 }
