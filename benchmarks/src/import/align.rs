@@ -321,7 +321,8 @@ pub fn find_offset(
         })
         .map(|(_, &x)| x)
         .max_by(|a, b| a.1.total_cmp(&b.1));
-    if !(correlation >= spec.min_correlation) {
+    // a NaN correlation (a constant series) is refused too
+    if correlation.is_nan() || correlation < spec.min_correlation {
         bail!(
             "ambiguous time alignment: the best correlation of the IMU yaw rate with the reference's course rate is {correlation:.3} at offset {offset:.3} s, below align.min_correlation = {} (is the reference of this recording, and are imu.axes right?)",
             spec.min_correlation

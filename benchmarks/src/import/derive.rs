@@ -198,9 +198,7 @@ pub fn attitudes(
                 None => psi0 + psi_j,
             }
         };
-        if j > end && moving(j) {
-            last = Some((yaw, psi_j));
-        } else if j == end {
+        if j == end || (j > end && moving(j)) {
             last = Some((yaw, psi_j));
         }
         euler.push(Euler::new(roll, pitch, wrap(yaw)));

@@ -276,7 +276,7 @@ pub fn import(
         if map.imu.calibrate_gyro {
             let b = Vec3::<nav::Body>::new(w.w_mean[0], w.w_mean[1], w.w_mean[2]);
             for s in &mut imu {
-                s.w_b = s.w_b - b;
+                s.w_b -= b;
             }
             facts.gyro_bias_removed_deg_per_s = Some(w.w_mean.map(f64::to_degrees));
         }

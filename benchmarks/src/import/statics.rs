@@ -207,7 +207,7 @@ fn noise_density(signal: &[f64], dt: f64, tau: f64) -> f64 {
     baselines::robust::median(&mut v)
 }
 
-/// Length of the chunks of [`noise_density`], in cluster times (10 tau: an Allan estimate at
+/// Length of the chunks of the white-noise estimate, in cluster times (10 tau: an Allan estimate at
 /// tau with about 15 equivalent degrees of freedom, 18 % standard error, per chunk).
 pub const CHUNK_TAUS: f64 = 10.0;
 
