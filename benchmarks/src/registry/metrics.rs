@@ -82,7 +82,8 @@ pub const METRICS: [Metric; 6] = [
         name: "Drift",
         unit: "%",
         decimals: 1,
-        of: |e| e.drift_pct.unwrap_or(f64::NAN),
+        // results written before the field existed: the same FDE / D from their stored fields
+        of: |e| e.drift_pct.unwrap_or(100.0 * e.fde_m / e.path_length_m),
         of_metrics: |m| m.drift_pct,
     },
     Metric {

@@ -139,7 +139,9 @@ fn scored<'a>(group: &'a Group, method: &str, metric: &Metric) -> Vec<(&'a str, 
     group
         .test
         .iter()
+        // a metric the stored results lack (written before it existed) reads NaN: not scored
         .filter_map(|tr| group.get(method, tr).map(|e| (tr.as_str(), (metric.of)(e))))
+        .filter(|(_, v)| v.is_finite())
         .collect()
 }
 
@@ -196,7 +198,10 @@ fn run_cell(
             FailedAs::Reason => failed_cell(group, method, trajectory).unwrap_or(Cell::Missing),
         };
     }
-    let ours = group.get(method, trajectory).map(metric.of);
+    let ours = group
+        .get(method, trajectory)
+        .map(metric.of)
+        .filter(|v| v.is_finite());
     let p = paper_row(method).and_then(|r| paper.value(metric.id, r, trajectory));
     Cell::compare(ours, p, metric.decimals)
 }
