@@ -1,8 +1,20 @@
-//! The windowed network (`pidr-window-ekf`): trainings of 1 and 3 epochs at the default
-//! configuration (step = their difference / (2 x steps per epoch); batch 256 labelled windows +
-//! 256 physics pairs, 2 x 128 hidden), network inference over
-//! 300 s of 120 Hz IMU data at the default update interval, and the whole filter run over
-//! those 300 s (inference, 36 000 EKF predictions, the velocity updates).
+//! The windowed network (`pidr-window-ekf`) on 2 x 300 s of 120 Hz IMU data (circles, MEMS
+//! errors, GT at 5 Hz; default configuration):
+//!
+//! - `window/step`: exactly one training step, the same work as the JAX peer
+//!   `benchmarks/peers/jax_window_step.py`: MLP 184 -> 128 -> ReLU -> 128 -> ReLU -> 6 (f32), a
+//!   batch of 256 labelled windows (X 256 x 184, Gaussian NLL of the 3 normalised GT velocity
+//!   components with the log-variance clamped to [-12, 8]) and 256 physics pairs (512 more rows
+//!   of 184 through the same MLP; r = C_b v_b - C_a v_a - Delta v, sigma_p = 0.05 m/s), total =
+//!   3 L_d + 2 L_p, gradient of all 40 966 parameters, global-norm clip 1.0, AdamW (lr 1e-3,
+//!   weight decay 1e-5); after 20 warm-up steps, so the batches cycle through the epoch;
+//! - `window/features_2x300s`: building the training examples alone (the features of the
+//!   labelled windows and of both windows of every physics pair, the pairs' attitudes);
+//! - `window/train_1_epoch_2x300s`, `window/train_3_epochs_2x300s`: whole trainings (examples,
+//!   normalisation, epochs, calibration);
+//! - `window/inference_300s`: network inference over 300 s at the default update interval;
+//! - `window/filter_300s`: the whole filter run over those 300 s (inference, 36 000 EKF
+//!   predictions, the velocity updates).
 //!
 //! `cargo bench -p pidr --bench window`; real-time factor = 300 s / the measured time. Run
 //! with `RAYON_NUM_THREADS=1 taskset -c 0` for the one-core figure.
@@ -10,7 +22,7 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use mimalloc::MiMalloc;
 use nav::Navigator;
-use pidr::window::{train_window, WindowConfig, WindowEkf};
+use pidr::window::{examples, train_window, WindowConfig, WindowEkf, WindowTrainer};
 use std::hint::black_box;
 use std::sync::Arc;
 use std::time::Duration;
@@ -54,7 +66,18 @@ fn window(c: &mut Criterion) {
     let one_epoch = WindowConfig::default().with_epochs(1).expect("valid");
     let three_epochs = WindowConfig::default().with_epochs(3).expect("valid");
     let mut g = c.benchmark_group("window");
+    g.sample_size(40).measurement_time(Duration::from_secs(5));
+    let mut trainer = WindowTrainer::new(&WindowConfig::default(), &data).expect("valid data");
+    for _ in 0..20 {
+        trainer.step().expect("finite warm-up");
+    }
+    g.bench_function("step", |b| {
+        b.iter(|| black_box(trainer.step().expect("finite step")))
+    });
     g.sample_size(10).measurement_time(Duration::from_secs(20));
+    g.bench_function("features_2x300s", |b| {
+        b.iter(|| black_box(examples::build(&one_epoch, &data).expect("builds")))
+    });
     g.bench_function("train_1_epoch_2x300s", |b| {
         b.iter(|| black_box(train_window(&one_epoch, &data, |_| {}).expect("trains")))
     });

@@ -149,3 +149,49 @@ fn the_filter_navigates_an_unseen_circle_better_than_the_ins() {
         "window EKF {window_rmse} m vs INS {ins_rmse} m"
     );
 }
+
+#[test]
+fn training_is_identical_on_one_and_two_threads() {
+    // the examples are built side by side and every step splits its batch in two fixed halves:
+    // the weights (and so the predictions) must be the same bits whatever the thread count
+    let data = vec![
+        trajectory(
+            "a",
+            &circle(20.0),
+            40.0,
+            RATE_HZ,
+            10,
+            &ImuErrors::mems(3, 1.0),
+        ),
+        trajectory(
+            "b",
+            &circle(12.0),
+            40.0,
+            RATE_HZ,
+            10,
+            &ImuErrors::mems(4, -1.0),
+        ),
+    ];
+    let ends = [150, 900, 1500, 1999];
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let (m, report) = train_window(&config(3), &data, |_| {}).unwrap();
+            let bits: Vec<u64> = m
+                .predict_at(&data[1].imu, &ends)
+                .unwrap()
+                .iter()
+                .flat_map(|e| e.v_b.iter().chain(&e.variance).map(|x| x.to_bits()))
+                .collect();
+            (bits, report)
+        })
+    };
+    let (one, r1) = run(1);
+    let (two, r2) = run(2);
+    assert!(r1.steps >= 6 && r1.pairs > 0, "{r1:?}");
+    assert_eq!(one, two);
+    assert_eq!(r1, r2);
+}

@@ -18,13 +18,14 @@
 //! seeded random IMU epochs, mostly between GT epochs, where the data loss has no label.
 
 use super::config::WindowConfig;
-use super::features::WindowLayout;
+use super::features::{theta, Increments, Scratch, WindowLayout};
 use crate::data::TrajectoryData;
 use crate::error::{Error, Result};
 use crate::mlp::stream_rng;
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use nav::ImuSample;
 use rand::Rng;
+use rayon::prelude::*;
 
 /// Random stream of the physics-pair draws.
 const STREAM_PAIRS: u64 = 11;
@@ -83,7 +84,9 @@ fn row_major(m: &Matrix3<f64>) -> [f64; 9] {
 }
 
 /// Builds the examples of `training` (every GT epoch with a full window before it is
-/// labelled; `pairs_per_label` pairs per label are drawn per trajectory).
+/// labelled; `pairs_per_label` pairs per label are drawn per trajectory). The windows'
+/// features are computed side by side (each on its own, so the result does not depend on the
+/// number of threads) from rotation increments computed once per trajectory.
 ///
 /// # Errors
 /// [`Error::InvalidData`] for trajectories at different IMU rates (more than 1 %), without a
@@ -110,19 +113,29 @@ pub fn build(config: &WindowConfig, training: &[TrajectoryData]) -> Result<Examp
             });
         }
         let gt_idx = tr.gt_imu_indices()?;
-        let before = labelled.len();
-        for (g, &k) in tr.gt.iter().zip(&gt_idx) {
-            if k < layout.first_end() {
-                continue;
-            }
-            let v_b = g.c_b_n.matrix().transpose() * g.v_n.vector();
-            labelled.push(Labelled {
-                x: layout.features(&tr.imu, k)?,
-                v_b: [v_b.x, v_b.y, v_b.z],
-                trajectory: n,
-            });
-        }
-        let labels = labelled.len() - before;
+        let inc = Increments::of(&tr.imu, 0..tr.imu.len());
+        let features =
+            |k: usize, scratch: &mut Scratch| layout.features_with(&tr.imu, k, &inc, scratch);
+        let ends: Vec<(usize, &nav::PoseSample)> = tr
+            .gt
+            .iter()
+            .zip(&gt_idx)
+            .filter(|(_, &k)| k >= layout.first_end())
+            .map(|(g, &k)| (k, g))
+            .collect();
+        let mine: Vec<Labelled> = ends
+            .par_iter()
+            .map_init(Scratch::default, |scratch, &(k, g)| {
+                let v_b = g.c_b_n.matrix().transpose() * g.v_n.vector();
+                Ok(Labelled {
+                    x: features(k, scratch)?,
+                    v_b: [v_b.x, v_b.y, v_b.z],
+                    trajectory: n,
+                })
+            })
+            .collect::<Result<_>>()?;
+        let labels = mine.len();
+        labelled.extend(mine);
         if labels == 0 {
             return Err(Error::InvalidData {
                 trajectory: tr.name.clone(),
@@ -139,18 +152,39 @@ pub fn build(config: &WindowConfig, training: &[TrajectoryData]) -> Result<Examp
         let gravity = gravity_n(tr);
         let count = (config.pairs_per_label() * labels as f64).round() as usize;
         let mut rng = stream_rng(config.seed(), STREAM_PAIRS + ((n as u64) << 8));
-        for _ in 0..count {
-            let a = rng.random_range(lo..tr.imu.len() - stride);
-            let b = a + stride;
-            let anchor = gt_idx.partition_point(|&k| k <= a) - 1;
-            pairs.push(pair(
-                &layout,
-                tr,
-                (a, b),
-                (gt_idx[anchor], &tr.gt[anchor]),
-                gravity,
-            )?);
-        }
+        let draws: Vec<(usize, usize)> = (0..count)
+            .map(|_| {
+                let a = rng.random_range(lo..tr.imu.len() - stride);
+                (a, gt_idx.partition_point(|&k| k <= a) - 1)
+            })
+            .collect();
+        // the training attitude is carried forward by exp(+[theta_i x])
+        let forward: Vec<Matrix3<f64>> = (0..tr.imu.len() - 1)
+            .into_par_iter()
+            .map(|i| Rotation3::new(theta(&tr.imu, i)).into_inner())
+            .collect();
+        let mine: Vec<PhysicsPair> = draws
+            .par_iter()
+            .map_init(Scratch::default, |scratch, &(a, anchor)| {
+                let (c_a, c_b, dv) = carry(
+                    tr,
+                    &forward,
+                    (a, a + stride),
+                    (gt_idx[anchor], &tr.gt[anchor]),
+                    gravity,
+                );
+                Ok(PhysicsPair {
+                    t_a: tr.imu[a].t,
+                    t_b: tr.imu[a + stride].t,
+                    x_a: features(a, scratch)?,
+                    x_b: features(a + stride, scratch)?,
+                    c_a: row_major(&c_a),
+                    c_b: row_major(&c_b),
+                    dv_n: [dv.x, dv.y, dv.z],
+                })
+            })
+            .collect::<Result<_>>()?;
+        pairs.extend(mine);
     }
     Ok(Examples {
         layout,
@@ -169,38 +203,27 @@ fn gravity_n(tr: &TrajectoryData) -> Vector3<f64> {
     Vector3::new(0.0, 0.0, nav::earth::normal_gravity(geo.lat, geo.height))
 }
 
-fn pair(
-    layout: &WindowLayout,
+/// The training attitude at a and at b and the velocity change between them: the GT
+/// attitude at sample k0 carried forward by the increments `forward` (exp(+[theta_i x])).
+fn carry(
     tr: &TrajectoryData,
+    forward: &[Matrix3<f64>],
     (a, b): (usize, usize),
     (k0, gt0): (usize, &nav::PoseSample),
     gravity: Vector3<f64>,
-) -> Result<PhysicsPair> {
+) -> (Matrix3<f64>, Matrix3<f64>, Vector3<f64>) {
     let imu = &tr.imu;
-    let step = |c: Matrix3<f64>, i: usize| {
-        let dt = imu[i + 1].t - imu[i].t;
-        let theta = 0.5 * (imu[i].w_b.vector() + imu[i + 1].w_b.vector()) * dt;
-        c * Rotation3::new(theta).into_inner()
-    };
     let mut c = gt0.c_b_n.matrix();
-    for i in k0..a {
-        c = step(c, i);
+    for m in &forward[k0..a] {
+        c = c * *m;
     }
     let c_a = c;
     let mut dv = Vector3::zeros();
     for i in a..b {
         let dt = imu[i + 1].t - imu[i].t;
-        let next = step(c, i);
+        let next = c * forward[i];
         dv += 0.5 * (c * imu[i].f_b.vector() + next * imu[i + 1].f_b.vector()) * dt + gravity * dt;
         c = next;
     }
-    Ok(PhysicsPair {
-        t_a: imu[a].t,
-        t_b: imu[b].t,
-        x_a: layout.features(imu, a)?,
-        x_b: layout.features(imu, b)?,
-        c_a: row_major(&c_a),
-        c_b: row_major(&c),
-        dv_n: [dv.x, dv.y, dv.z],
-    })
+    (c_a, c, dv)
 }

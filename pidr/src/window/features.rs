@@ -38,11 +38,36 @@ use super::config::WindowConfig;
 use crate::error::{Error, Result};
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use nav::ImuSample;
+use realfft::num_complex::Complex;
+use realfft::{RealFftPlanner, RealToComplex};
+use std::sync::Arc;
 
 /// Regulariser of the centripetal speed feature \[rad/s\].
 pub const CENTRIPETAL_EPS_RAD_PER_S: f64 = 0.05;
 /// Floor inside the logarithm of the spectral and spread features [m/s^2].
 pub const LOG_FLOOR_MPS2: f64 = 1e-3;
+
+/// The real-input FFT of one window length (`realfft`, a plan shared by every window).
+#[derive(Clone)]
+struct Fft(Arc<dyn RealToComplex<f64>>);
+
+impl Fft {
+    fn new(samples: usize) -> Self {
+        Self(RealFftPlanner::<f64>::new().plan_fft_forward(samples))
+    }
+}
+
+impl std::fmt::Debug for Fft {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Fft({})", self.0.len())
+    }
+}
+
+impl PartialEq for Fft {
+    fn eq(&self, other: &Self) -> bool {
+        self.0.len() == other.0.len()
+    }
+}
 
 /// The shape of one window's features at one IMU rate.
 #[derive(Clone, Debug, PartialEq)]
@@ -51,8 +76,49 @@ pub struct WindowLayout {
     blocks: usize,
     bins: usize,
     rate_hz: f64,
-    /// cos and sin of 2 pi j i / N, row j - 1, column i.
-    dft: Vec<(f64, f64)>,
+    fft: Fft,
+}
+
+/// The gyro's rotation increments of a stretch of an IMU stream: exp(-[theta_i x]) between
+/// samples i and i + 1, computed once so that overlapping windows share them.
+#[derive(Clone, Debug)]
+pub(crate) struct Increments {
+    first: usize,
+    m: Vec<Matrix3<f64>>,
+}
+
+impl Increments {
+    /// The increments of the sample pairs (i, i + 1) for i in `range` (clipped to the stream).
+    pub(crate) fn of(imu: &[ImuSample], range: std::ops::Range<usize>) -> Self {
+        use rayon::prelude::*;
+        let end = range.end.min(imu.len().saturating_sub(1));
+        let first = range.start.min(end);
+        let m = (first..end)
+            .into_par_iter()
+            .map(|i| Rotation3::new(-theta(imu, i)).into_inner())
+            .collect();
+        Self { first, m }
+    }
+
+    fn get(&self, i: usize) -> Option<&Matrix3<f64>> {
+        self.m.get(i.checked_sub(self.first)?)
+    }
+}
+
+/// The trapezoidal rotation increment between samples i and i + 1 [rad].
+pub(crate) fn theta(imu: &[ImuSample], i: usize) -> Vector3<f64> {
+    let dt = imu[i + 1].t - imu[i].t;
+    0.5 * (imu[i].w_b.vector() + imu[i + 1].w_b.vector()) * dt
+}
+
+/// Buffers of one feature computation (reused across windows).
+#[derive(Debug, Default)]
+pub(crate) struct Scratch {
+    f: Vec<Vector3<f64>>,
+    w: Vec<Vector3<f64>>,
+    input: Vec<f64>,
+    spectrum: Vec<Complex<f64>>,
+    fft: Vec<Complex<f64>>,
 }
 
 impl WindowLayout {
@@ -76,19 +142,12 @@ impl WindowLayout {
         let t_w = samples as f64 / rate_hz;
         let by_frequency = (config.max_frequency_hz() * t_w).floor() as usize;
         let bins = by_frequency.min((samples - 1) / 2);
-        let mut dft = Vec::with_capacity(bins * samples);
-        for j in 1..=bins {
-            for i in 0..samples {
-                let a = 2.0 * std::f64::consts::PI * (j * i) as f64 / samples as f64;
-                dft.push((a.cos(), a.sin()));
-            }
-        }
         Ok(Self {
             samples,
             blocks: config.blocks(),
             bins,
             rate_hz,
-            dft,
+            fft: Fft::new(samples),
         })
     }
 
@@ -118,11 +177,8 @@ impl WindowLayout {
         self.samples - 1
     }
 
-    /// The features of the window ending at sample `end`.
-    ///
-    /// # Errors
-    /// [`Error::InvalidData`] when `end` has fewer than N - 1 samples before it.
-    pub fn features(&self, imu: &[ImuSample], end: usize) -> Result<Vec<f64>> {
+    /// The samples of the window ending at `end`, or an error when it does not fit.
+    fn window(&self, imu: &[ImuSample], end: usize) -> Result<std::ops::Range<usize>> {
         if end < self.first_end() || end >= imu.len() {
             return Err(Error::InvalidData {
                 trajectory: "window".into(),
@@ -133,9 +189,57 @@ impl WindowLayout {
                 ),
             });
         }
-        let start = end + 1 - self.samples;
-        let (f, w) = rotated_to_end(&imu[start..=end]);
+        Ok(end + 1 - self.samples..end + 1)
+    }
+
+    /// The features of the window ending at sample `end`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidData`] when `end` has fewer than N - 1 samples before it.
+    pub fn features(&self, imu: &[ImuSample], end: usize) -> Result<Vec<f64>> {
+        let range = self.window(imu, end)?;
+        let inc = Increments::of(imu, range);
+        self.features_with(imu, end, &inc, &mut Scratch::default())
+    }
+
+    /// The features of the window ending at `end` with the stream's increments `inc`
+    /// (covering the window) and reusable buffers.
+    ///
+    /// # Errors
+    /// [`Error::InvalidData`] when the window does not fit or `inc` does not cover it.
+    pub(crate) fn features_with(
+        &self,
+        imu: &[ImuSample],
+        end: usize,
+        inc: &Increments,
+        scratch: &mut Scratch,
+    ) -> Result<Vec<f64>> {
+        let range = self.window(imu, end)?;
+        let start = range.start;
+        let raw = &imu[range];
         let n = self.samples;
+        let Scratch {
+            f,
+            w,
+            input,
+            spectrum,
+            fft,
+        } = scratch;
+        // the body frame at the end: C_k = I, C_i = C_i+1 exp(-[theta_i x])
+        f.resize(n, Vector3::zeros());
+        w.resize(n, Vector3::zeros());
+        let mut c = Matrix3::identity();
+        for i in (0..n).rev() {
+            if i + 1 < n {
+                let m = inc.get(start + i).ok_or_else(|| Error::InvalidData {
+                    trajectory: "window".into(),
+                    reason: format!("no rotation increment at sample {}", start + i),
+                })?;
+                c *= *m;
+            }
+            f[i] = c * raw[i].f_b.vector();
+            w[i] = c * raw[i].w_b.vector();
+        }
         let mut out = Vec::with_capacity(self.input_dim());
         for b in 0..self.blocks {
             let (lo, hi) = (b * n / self.blocks, (b + 1) * n / self.blocks);
@@ -146,15 +250,22 @@ impl WindowLayout {
             out.extend_from_slice(mw.as_slice());
         }
         let mean_f: Vector3<f64> = f.iter().sum::<Vector3<f64>>() / n as f64;
+        input.resize(n, 0.0);
+        spectrum.resize(n / 2 + 1, Complex::default());
+        fft.resize(self.fft.0.get_scratch_len(), Complex::default());
         for a in 0..3 {
-            for j in 0..self.bins {
-                let (mut re, mut im) = (0.0, 0.0);
-                for (i, (c, s)) in self.dft[j * n..(j + 1) * n].iter().enumerate() {
-                    let x = f[i][a] - mean_f[a];
-                    re += x * c;
-                    im -= x * s;
-                }
-                let amplitude = 2.0 / n as f64 * re.hypot(im);
+            for (x, v) in input.iter_mut().zip(f.iter()) {
+                *x = v[a] - mean_f[a];
+            }
+            self.fft
+                .0
+                .process_with_scratch(input, spectrum, fft)
+                .map_err(|e| Error::InvalidData {
+                    trajectory: "window".into(),
+                    reason: format!("spectrum: {e}"),
+                })?;
+            for x in &spectrum[1..=self.bins] {
+                let amplitude = 2.0 / n as f64 * x.norm();
                 out.push((LOG_FLOOR_MPS2 + amplitude).ln());
             }
         }
@@ -163,31 +274,11 @@ impl WindowLayout {
             out.push((LOG_FLOOR_MPS2 + var.sqrt()).ln());
         }
         // the centripetal relation holds in the body frame at each instant: raw body means
-        let raw = &imu[start..=end];
         let fy = raw.iter().map(|s| s.f_b.y()).sum::<f64>() / n as f64;
         let wz = raw.iter().map(|s| s.w_b.z()).sum::<f64>() / n as f64;
         out.push(fy * wz / (wz * wz + CENTRIPETAL_EPS_RAD_PER_S.powi(2)));
         Ok(out)
     }
-}
-
-/// Specific force and angular rate of every sample of `window`, resolved in the body frame of
-/// its last sample by the gyro's relative rotations.
-fn rotated_to_end(window: &[ImuSample]) -> (Vec<Vector3<f64>>, Vec<Vector3<f64>>) {
-    let n = window.len();
-    let mut f = vec![Vector3::zeros(); n];
-    let mut w = vec![Vector3::zeros(); n];
-    let mut c = Matrix3::identity();
-    for i in (0..n).rev() {
-        if i + 1 < n {
-            let dt = window[i + 1].t - window[i].t;
-            let theta = 0.5 * (window[i].w_b.vector() + window[i + 1].w_b.vector()) * dt;
-            c *= Rotation3::new(-theta).into_inner();
-        }
-        f[i] = c * window[i].f_b.vector();
-        w[i] = c * window[i].w_b.vector();
-    }
-    (f, w)
 }
 
 #[cfg(test)]
@@ -266,6 +357,109 @@ mod tests {
             (first[0] - expected_x).abs() < 0.01,
             "{first:?} vs {expected_x}"
         );
+    }
+
+    /// The features as first written: a fresh exponential per sample and window, the spectrum
+    /// by the direct DFT sum X_j = sum_i x_i e^(-2 pi i j i / N).
+    fn features_direct(l: &WindowLayout, imu: &[ImuSample], end: usize) -> Vec<f64> {
+        let n = l.samples();
+        let window = &imu[end + 1 - n..=end];
+        let mut f = vec![Vector3::zeros(); n];
+        let mut w = vec![Vector3::zeros(); n];
+        let mut c = Matrix3::identity();
+        for i in (0..n).rev() {
+            if i + 1 < n {
+                let dt = window[i + 1].t - window[i].t;
+                let theta = 0.5 * (window[i].w_b.vector() + window[i + 1].w_b.vector()) * dt;
+                c *= Rotation3::new(-theta).into_inner();
+            }
+            f[i] = c * window[i].f_b.vector();
+            w[i] = c * window[i].w_b.vector();
+        }
+        let mut out = Vec::new();
+        for b in 0..l.blocks() {
+            let (lo, hi) = (b * n / l.blocks(), (b + 1) * n / l.blocks());
+            let m = (hi - lo) as f64;
+            out.extend_from_slice((f[lo..hi].iter().sum::<Vector3<f64>>() / m).as_slice());
+            out.extend_from_slice((w[lo..hi].iter().sum::<Vector3<f64>>() / m).as_slice());
+        }
+        let mean_f: Vector3<f64> = f.iter().sum::<Vector3<f64>>() / n as f64;
+        for a in 0..3 {
+            for j in 1..=l.bins() {
+                let (mut re, mut im) = (0.0, 0.0);
+                for (i, v) in f.iter().enumerate() {
+                    let angle = 2.0 * std::f64::consts::PI * (j * i) as f64 / n as f64;
+                    re += (v[a] - mean_f[a]) * angle.cos();
+                    im -= (v[a] - mean_f[a]) * angle.sin();
+                }
+                out.push((LOG_FLOOR_MPS2 + 2.0 / n as f64 * re.hypot(im)).ln());
+            }
+        }
+        for a in 0..3 {
+            let var = f.iter().map(|v| (v[a] - mean_f[a]).powi(2)).sum::<f64>() / n as f64;
+            out.push((LOG_FLOOR_MPS2 + var.sqrt()).ln());
+        }
+        let fy = window.iter().map(|s| s.f_b.y()).sum::<f64>() / n as f64;
+        let wz = window.iter().map(|s| s.w_b.z()).sum::<f64>() / n as f64;
+        out.push(fy * wz / (wz * wz + CENTRIPETAL_EPS_RAD_PER_S.powi(2)));
+        out
+    }
+
+    #[test]
+    fn shared_increments_and_the_fft_give_the_direct_features() {
+        // a vibrating vehicle in a wobbling turn: block means, spread and centripetal speed are
+        // the same bits as the direct computation; the spectrum differs by the rounding of two
+        // summation orders only
+        let rate = 120.0;
+        let imu: Vec<ImuSample> = (0..900)
+            .map(|k| {
+                let t = k as f64 / rate;
+                ImuSample {
+                    t,
+                    f_b: Vec3::new(
+                        0.3 * (7.0 * t).sin() + 0.05 * (93.0 * t).sin(),
+                        0.2 + 0.1 * (11.0 * t).cos(),
+                        -9.8 + 0.2 * (51.0 * t).sin(),
+                    ),
+                    w_b: Vec3::new(
+                        0.02 * (3.0 * t).sin(),
+                        0.01 * t.cos(),
+                        0.3 + 0.1 * (0.5 * t).sin(),
+                    ),
+                }
+            })
+            .collect();
+        let l = layout(rate);
+        let inc = Increments::of(&imu, 0..imu.len());
+        let mut scratch = Scratch::default();
+        let spectral = 6 * l.blocks()..6 * l.blocks() + 3 * l.bins();
+        let mut worst = 0.0f64;
+        for end in [239, 240, 500, 899] {
+            let fast = l.features_with(&imu, end, &inc, &mut scratch).unwrap();
+            assert_eq!(fast, l.features(&imu, end).unwrap());
+            let direct = features_direct(&l, &imu, end);
+            assert_eq!(fast.len(), direct.len());
+            for (j, (a, b)) in fast.iter().zip(&direct).enumerate() {
+                if spectral.contains(&j) {
+                    worst = worst.max((a - b).abs());
+                } else {
+                    assert_eq!(a.to_bits(), b.to_bits(), "feature {j}");
+                }
+            }
+        }
+        // ln(1e-3 + |X|) of amplitudes up to 0.3 m/s^2 summed over 240 samples
+        assert!(worst < 1e-11, "spectral features differ by {worst}");
+        eprintln!("largest difference of a spectral feature: {worst:e}");
+    }
+
+    #[test]
+    fn increments_that_do_not_cover_the_window_are_an_error() {
+        let imu = stream(100.0, 400, |_| [0.0, 0.0, -9.8], [0.0, 0.0, 0.1]);
+        let l = layout(100.0);
+        let inc = Increments::of(&imu, 250..400);
+        assert!(l
+            .features_with(&imu, 399, &inc, &mut Scratch::default())
+            .is_err());
     }
 
     #[test]

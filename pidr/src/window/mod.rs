@@ -12,7 +12,9 @@
 //! | [`config`] | `[window]` keys, validated [`WindowConfig`] |
 //! | [`features`] | one window's input in the body frame at its end (block means, accelerometer spectrum, vibration level, centripetal speed) |
 //! | [`examples`] | labelled windows (GT body velocity) and physics pairs (strapdown velocity change with the training attitude) |
-//! | [`train`](mod@train) | Gaussian NLL + physics loss, AdamW, seeded |
+//! | [`train`](mod@train) | Gaussian NLL + physics loss, AdamW, seeded: [`WindowTrainer`], [`train_window`] |
+//! | `step` | one batch's loss and gradient on host buffers (register-tiled products, hand-written backward pass) |
+//! | `adamw` | AdamW and the gradient clip on the host (candle-nn's arithmetic) |
 //! | [`model`] | [`WindowModel`]: inference at chosen epochs, checkpoints |
 //! | [`filter`] | [`WindowEkf`]: the error-state EKF with the network's body velocity as a measurement |
 //!
@@ -38,15 +40,17 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod adamw;
 pub mod config;
 pub mod examples;
 pub mod features;
 pub mod filter;
 pub mod model;
+mod step;
 pub mod train;
 
 pub use config::{WindowConfig, WindowSpec};
 pub use features::WindowLayout;
 pub use filter::{WindowEkf, WindowRun};
 pub use model::{VelocityEstimate, WindowModel, WindowNorm};
-pub use train::{train_window, WindowEpoch, WindowTraining};
+pub use train::{train_window, WindowEpoch, WindowStepLoss, WindowTrainer, WindowTraining};

@@ -4,7 +4,7 @@
 
 use super::config::{WindowConfig, WindowSpec};
 use super::examples::Examples;
-use super::features::WindowLayout;
+use super::features::{Increments, Scratch, WindowLayout};
 use super::train::shape_of;
 use crate::error::{CandleContext, Error, Result};
 use crate::mlp::InferenceWeights;
@@ -192,9 +192,24 @@ impl WindowModel {
                 ),
             });
         }
+        // the rotation increments of the stretch the windows cover, computed once
+        let first = ends
+            .iter()
+            .min()
+            .map_or(0, |&k| (k + 1).saturating_sub(self.layout.samples()));
+        let last = ends.iter().max().map_or(0, |&k| k + 1);
+        let inc = Increments::of(imu, first..last);
+        let features: Vec<Vec<f64>> = {
+            use rayon::prelude::*;
+            ends.par_iter()
+                .map_init(Scratch::default, |scratch, &k| {
+                    self.layout.features_with(imu, k, &inc, scratch)
+                })
+                .collect::<Result<_>>()?
+        };
         let mut rows = Vec::with_capacity(ends.len() * self.layout.input_dim());
-        for &k in ends {
-            rows.extend(self.norm.normalise(&self.layout.features(imu, k)?));
+        for x in &features {
+            rows.extend(self.norm.normalise(x));
         }
         let out = self
             .weights

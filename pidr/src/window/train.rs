@@ -9,25 +9,31 @@
 //! | physics, L_p | \|C_b v_b - C_a v_a - Delta v^n\|^2 / sigma_p^2, v = m + sd mu in m/s ([`super::examples`]) |
 //! | total | lambda_d L_d + lambda_p L_p |
 //!
+//! A step's loss and gradient come from the host pass of [`super::step`] (register-tiled
+//! products, hand-written backward pass, two fixed halves of the batch side by side); the
+//! update is AdamW on the host ([`super::adamw`], candle-nn's arithmetic).
+//!
 //! After the fit, the learned variances are calibrated on held-out windows (the last
 //! `validation_fraction` of every training trajectory, not fitted): they are multiplied by
 //! the mean of (y - mu)^2 e^(-s) there, so that on data the fit did not see they match the
 //! errors on average (an NLL fit alone makes them as small as the training errors).
 //!
 //! Everything random (initial weights, batch order, physics pairs) comes from ChaCha8 streams
-//! of the configuration's seed, and the CPU products are deterministic, so one seed gives the
-//! same weights bit for bit.
+//! of the configuration's seed, and the products do not depend on the number of threads, so
+//! one seed gives the same weights bit for bit on one thread or many.
 
+use super::adamw::{clip, norm, HostAdamW};
 use super::config::WindowConfig;
 use super::examples::{build, Examples};
 use super::model::{WindowModel, WindowNorm};
+use super::step::{loss_and_gradient, Objective, TrainingSet, Workspace};
 use crate::data::TrajectoryData;
 use crate::error::{CandleContext, Error, Result};
 use crate::mlp::{stream_rng, InferenceWeights, MlpShape};
-use crate::optim::{clip_to_norm, global_norm};
-use candle_core::{DType, Device, Tensor, Var};
-use candle_nn::{AdamW, Optimizer, ParamsAdamW};
+use candle_core::{Device, Tensor};
+use candle_nn::ParamsAdamW;
 use rand::seq::SliceRandom;
+use rand_chacha::ChaCha8Rng;
 
 /// Outputs per row: mean (3) and log-variance (3) of the normalised body velocity.
 pub const OUTPUT_DIM: usize = 6;
@@ -71,112 +77,48 @@ pub struct WindowTraining {
     pub variance_scale: [f64; 3],
 }
 
-/// The tensors of a training set, normalised.
-struct Batches {
-    x: Tensor,
-    y: Tensor,
-    xa: Tensor,
-    xb: Tensor,
-    ca: Tensor,
-    cb: Tensor,
-    dv: Tensor,
-    v_mean: Tensor,
-    v_std: Tensor,
-    n_labelled: usize,
-    n_pairs: usize,
+/// The losses of one optimisation step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WindowStepLoss {
+    /// Global step (0-based).
+    pub step: u64,
+    /// Epoch it belongs to (0-based).
+    pub epoch: usize,
+    /// Weighted total.
+    pub total: f64,
+    /// Data loss.
+    pub data: f64,
+    /// Physics loss (0 without pairs).
+    pub physics: f64,
 }
 
-fn tensor(v: Vec<f32>, shape: &[usize]) -> Result<Tensor> {
-    Tensor::from_vec(v, shape, &Device::Cpu).ctx("window training tensors")
-}
-
-impl Batches {
-    fn new(ex: &Examples, norm: &WindowNorm) -> Result<Self> {
-        let d = ex.layout.input_dim();
-        let rows = |xs: &mut dyn Iterator<Item = &Vec<f64>>| -> Vec<f32> {
-            xs.flat_map(|x| norm.normalise(x)).collect()
-        };
-        let x = rows(&mut ex.labelled.iter().map(|l| &l.x));
-        let y: Vec<f32> = ex
+/// The normalised examples on the host (the f32 cast of the inputs happens here).
+fn training_set(ex: &Examples, norm: &WindowNorm) -> TrainingSet {
+    let rows = |xs: &mut dyn Iterator<Item = &Vec<f64>>| -> Vec<f32> {
+        xs.flat_map(|x| norm.normalise(x)).collect()
+    };
+    let flat = |f: &dyn Fn(&super::examples::PhysicsPair) -> &[f64]| -> Vec<f32> {
+        ex.pairs
+            .iter()
+            .flat_map(|p| f(p).iter().map(|v| *v as f32))
+            .collect()
+    };
+    TrainingSet {
+        d: ex.layout.input_dim(),
+        x: rows(&mut ex.labelled.iter().map(|l| &l.x)),
+        y: ex
             .labelled
             .iter()
             .flat_map(|l| (0..3).map(|c| ((l.v_b[c] - norm.v_mean[c]) / norm.v_std[c]) as f32))
-            .collect();
-        let xa = rows(&mut ex.pairs.iter().map(|p| &p.x_a));
-        let xb = rows(&mut ex.pairs.iter().map(|p| &p.x_b));
-        let flat = |f: &dyn Fn(&super::examples::PhysicsPair) -> &[f64]| -> Vec<f32> {
-            ex.pairs
-                .iter()
-                .flat_map(|p| f(p).iter().map(|v| *v as f32))
-                .collect()
-        };
-        let (l, p) = (ex.labelled.len(), ex.pairs.len());
-        let v3 = |v: [f64; 3]| tensor(v.iter().map(|x| *x as f32).collect(), &[1, 3]);
-        Ok(Self {
-            x: tensor(x, &[l, d])?,
-            y: tensor(y, &[l, 3])?,
-            xa: tensor(xa, &[p, d])?,
-            xb: tensor(xb, &[p, d])?,
-            ca: tensor(flat(&|q| &q.c_a), &[p, 3, 3])?,
-            cb: tensor(flat(&|q| &q.c_b), &[p, 3, 3])?,
-            dv: tensor(flat(&|q| &q.dv_n), &[p, 3])?,
-            v_mean: v3(norm.v_mean)?,
-            v_std: v3(norm.v_std)?,
-            n_labelled: l,
-            n_pairs: p,
-        })
+            .collect(),
+        xa: rows(&mut ex.pairs.iter().map(|p| &p.x_a)),
+        xb: rows(&mut ex.pairs.iter().map(|p| &p.x_b)),
+        ca: flat(&|q| &q.c_a),
+        cb: flat(&|q| &q.c_b),
+        dv: flat(&|q| &q.dv_n),
+        v_mean: norm.v_mean.map(|x| x as f32),
+        v_std: norm.v_std.map(|x| x as f32),
     }
-}
-
-/// The network on normalised rows `x` (n, D): (n, 6).
-fn forward(shape: &MlpShape, params: &Tensor, x: &Tensor) -> candle_core::Result<Tensor> {
-    let mut h = x.clone();
-    for l in 0..shape.n_linear() {
-        h = h
-            .matmul(&shape.weight(params, l)?)?
-            .broadcast_add(&shape.bias(params, l)?)?;
-        if l < shape.hidden_layers {
-            h = h.relu()?;
-        }
-    }
-    Ok(h)
-}
-
-/// (total, data, physics) of one batch.
-fn loss(
-    config: &WindowConfig,
-    shape: &MlpShape,
-    params: &Tensor,
-    b: &Batches,
-    rows: &Tensor,
-    pair_rows: Option<&Tensor>,
-) -> candle_core::Result<(Tensor, f64, f64)> {
-    let out = forward(shape, params, &b.x.index_select(rows, 0)?)?;
-    let y = b.y.index_select(rows, 0)?;
-    let mu = out.narrow(1, 0, 3)?;
-    let s = out
-        .narrow(1, 3, 3)?
-        .clamp(LOG_VARIANCE_RANGE.0 as f32, LOG_VARIANCE_RANGE.1 as f32)?;
-    let nll = ((y - &mu)?.sqr()? * s.neg()?.exp()? + &s)?;
-    let data = (nll.sum(1)?.mean_all()? * 0.5)?;
-    let mut total = (&data * config.data_weight())?;
-    let mut physics_value = 0.0;
-    if let Some(pr) = pair_rows {
-        let n = pr.dims1()?;
-        let x = Tensor::cat(&[b.xa.index_select(pr, 0)?, b.xb.index_select(pr, 0)?], 0)?;
-        let mu = forward(shape, params, &x)?.narrow(1, 0, 3)?;
-        let v = mu.broadcast_mul(&b.v_std)?.broadcast_add(&b.v_mean)?;
-        let (va, vb) = (v.narrow(0, 0, n)?, v.narrow(0, n, n)?);
-        let rot = |c: &Tensor, v: &Tensor| -> candle_core::Result<Tensor> {
-            c.index_select(pr, 0)?.matmul(&v.unsqueeze(2)?)?.squeeze(2)
-        };
-        let r = ((rot(&b.cb, &vb)? - rot(&b.ca, &va)?)? - b.dv.index_select(pr, 0)?)?;
-        let physics = (r.sqr()?.sum(1)?.mean_all()? / config.physics_scale_mps().powi(2))?;
-        physics_value = physics.to_dtype(DType::F64)?.to_scalar::<f64>()?;
-        total = (total + (physics * config.physics_weight())?)?;
-    }
-    let data_value = data.to_dtype(DType::F64)?.to_scalar::<f64>()?;
-    Ok((total, data_value, physics_value))
 }
 
 /// The network's shape for a layout of `input_dim` features.
@@ -189,138 +131,234 @@ pub fn shape_of(config: &WindowConfig, input_dim: usize) -> MlpShape {
     }
 }
 
+/// A training in progress, one optimisation step at a time ([`train_window`] runs it for the
+/// configured epochs; benchmarks time single steps).
+pub struct WindowTrainer {
+    config: WindowConfig,
+    examples: Examples,
+    norm: WindowNorm,
+    set: TrainingSet,
+    shape: MlpShape,
+    params: Vec<f32>,
+    grad: Vec<f32>,
+    optimizer: HostAdamW,
+    workspace: Workspace,
+    rng: ChaCha8Rng,
+    validation: Vec<usize>,
+    order: Vec<u32>,
+    pair_order: Vec<u32>,
+    pair_batch: Vec<u32>,
+    n_pairs: usize,
+    use_physics: bool,
+    epoch: usize,
+    batch: usize,
+    step: u64,
+    sums: (f64, f64, f64),
+    epochs: Vec<WindowEpoch>,
+}
+
+impl WindowTrainer {
+    /// Builds the examples of `training`, the normalisation and the seeded initial weights.
+    ///
+    /// # Errors
+    /// As [`build`]; [`Error::InvalidData`] when no labelled window is left for the fit.
+    pub fn new(config: &WindowConfig, training: &[TrajectoryData]) -> Result<Self> {
+        let examples = build(config, training)?;
+        let norm = WindowNorm::fit(&examples)?;
+        let set = training_set(&examples, &norm);
+        let shape = shape_of(config, examples.layout.input_dim());
+        let mut init_rng = stream_rng(config.seed(), STREAM_INIT);
+        let params: Vec<f32> = {
+            // MlpShape::init_params draws from its own stream of the seed; a distinct seed keeps
+            // this network's weights apart from PiDR's at the same training seed
+            use rand::Rng;
+            let seed: u64 = init_rng.random();
+            shape.init_params(seed).iter().map(|v| *v as f32).collect()
+        };
+        let optimizer = HostAdamW::new(
+            shape.n_params(),
+            ParamsAdamW {
+                lr: config.learning_rate(),
+                weight_decay: config.weight_decay(),
+                ..ParamsAdamW::default()
+            },
+        );
+        let validation = held_out(&examples, config.validation_fraction());
+        let n_labelled = examples.labelled.len();
+        let order: Vec<u32> = (0..n_labelled as u32)
+            .filter(|i| !validation.contains(&(*i as usize)))
+            .collect();
+        if order.is_empty() {
+            return Err(Error::InvalidData {
+                trajectory: "training set".into(),
+                reason: "no labelled window is left for the fit after the held-out part".into(),
+            });
+        }
+        let n_pairs = examples.pairs.len();
+        Ok(Self {
+            config: config.clone(),
+            grad: vec![0.0; shape.n_params()],
+            use_physics: n_pairs > 0 && config.physics_weight() > 0.0,
+            pair_order: (0..n_pairs as u32).collect(),
+            pair_batch: Vec::new(),
+            n_pairs,
+            examples,
+            norm,
+            set,
+            shape,
+            params,
+            optimizer,
+            workspace: Workspace::default(),
+            rng: stream_rng(config.seed(), STREAM_BATCH),
+            validation,
+            order,
+            epoch: 0,
+            batch: 0,
+            step: 0,
+            sums: (0.0, 0.0, 0.0),
+            epochs: Vec::new(),
+        })
+    }
+
+    /// Optimisation steps per epoch.
+    pub fn steps_per_epoch(&self) -> usize {
+        self.order.len().div_ceil(self.config.batch_size())
+    }
+
+    /// The epochs completed so far.
+    pub fn epochs(&self) -> &[WindowEpoch] {
+        &self.epochs
+    }
+
+    /// One optimisation step on the next batch (a new epoch reshuffles the order first; the
+    /// last batch of an epoch records its mean losses in [`WindowTrainer::epochs`]).
+    ///
+    /// # Errors
+    /// [`Error::NonFiniteLoss`] / [`Error::NonFiniteGradient`] when the optimisation
+    /// diverges.
+    pub fn step(&mut self) -> Result<WindowStepLoss> {
+        if self.batch == 0 {
+            self.order.shuffle(&mut self.rng);
+            self.pair_order.shuffle(&mut self.rng);
+            self.sums = (0.0, 0.0, 0.0);
+        }
+        let bs = self.config.batch_size();
+        let (i, epoch, step) = (self.batch, self.epoch, self.step);
+        let rows = &self.order[i * bs..((i + 1) * bs).min(self.order.len())];
+        self.pair_batch.clear();
+        if self.use_physics {
+            let pair_order = &self.pair_order;
+            let n = self.n_pairs;
+            self.pair_batch
+                .extend((0..rows.len()).map(|j| pair_order[(i * bs + j) % n]));
+        }
+        let objective = Objective {
+            data_weight: self.config.data_weight(),
+            physics_weight: self.config.physics_weight(),
+            physics_scale_mps: self.config.physics_scale_mps(),
+        };
+        let loss = loss_and_gradient(
+            &self.shape,
+            &self.params,
+            &self.set,
+            (rows, &self.pair_batch),
+            &objective,
+            &mut self.workspace,
+            &mut self.grad,
+        )?;
+        if !loss.total.is_finite() {
+            return Err(Error::NonFiniteLoss {
+                step,
+                epoch,
+                term: "total",
+                value: loss.total,
+            });
+        }
+        let norm_g = norm(&self.grad);
+        if !norm_g.is_finite() {
+            return Err(Error::NonFiniteGradient {
+                step,
+                epoch,
+                parameter: "global norm".into(),
+            });
+        }
+        clip(&mut self.grad, norm_g, GRAD_CLIP_NORM);
+        self.optimizer.step(&mut self.params, &self.grad);
+        self.step += 1;
+        self.sums.0 += loss.total;
+        self.sums.1 += loss.data;
+        self.sums.2 += loss.physics;
+        self.batch += 1;
+        if self.batch == self.steps_per_epoch() {
+            let n = self.batch as f64;
+            self.epochs.push(WindowEpoch {
+                epoch,
+                total: self.sums.0 / n,
+                data: self.sums.1 / n,
+                physics: self.sums.2 / n,
+            });
+            self.batch = 0;
+            self.epoch += 1;
+        }
+        Ok(WindowStepLoss {
+            step,
+            epoch,
+            total: loss.total,
+            data: loss.data,
+            physics: loss.physics,
+        })
+    }
+
+    /// Calibrates the learned variances on the held-out windows and returns the model.
+    ///
+    /// # Errors
+    /// Candle errors.
+    pub fn finish(self) -> Result<(WindowModel, WindowTraining)> {
+        let params =
+            Tensor::from_vec(self.params, self.shape.n_params(), &Device::Cpu).ctx("parameters")?;
+        let weights = InferenceWeights::from_params(self.shape, &params).ctx("weights")?;
+        let variance_scale =
+            calibrate(&weights, &self.set, &self.validation).ctx("variance calibration")?;
+        let report = WindowTraining {
+            epochs: self.epochs,
+            steps: self.step,
+            labelled: self.examples.labelled.len() - self.validation.len(),
+            pairs: self.n_pairs,
+            validation: self.validation.len(),
+            variance_scale,
+        };
+        Ok((
+            WindowModel::from_parts(
+                self.config,
+                self.examples.layout,
+                self.norm,
+                weights,
+                variance_scale,
+            ),
+            report,
+        ))
+    }
+}
+
 /// Trains the windowed network on `training`, calling `progress` after every epoch.
 ///
 /// # Errors
-/// As [`build`]; [`Error::NonFiniteLoss`] / [`Error::NonFiniteGradient`] when the
-/// optimisation diverges; candle errors.
+/// As [`WindowTrainer::new`], [`WindowTrainer::step`] and [`WindowTrainer::finish`].
 pub fn train_window(
     config: &WindowConfig,
     training: &[TrajectoryData],
     mut progress: impl FnMut(&WindowEpoch),
 ) -> Result<(WindowModel, WindowTraining)> {
-    let ex = build(config, training)?;
-    let norm = WindowNorm::fit(&ex)?;
-    let b = Batches::new(&ex, &norm)?;
-    let shape = shape_of(config, ex.layout.input_dim());
-    let mut init_rng = stream_rng(config.seed(), STREAM_INIT);
-    let init: Vec<f32> = {
-        // MlpShape::init_params draws from its own stream of the seed; a distinct seed keeps
-        // this network's weights apart from PiDR's at the same training seed
-        use rand::Rng;
-        let seed: u64 = init_rng.random();
-        shape.init_params(seed).iter().map(|v| *v as f32).collect()
-    };
-    let params = Var::from_tensor(&tensor(init, &[shape.n_params()])?).ctx("parameters")?;
-    let mut opt = AdamW::new(
-        vec![params.clone()],
-        ParamsAdamW {
-            lr: config.learning_rate(),
-            weight_decay: config.weight_decay(),
-            ..ParamsAdamW::default()
-        },
-    )
-    .ctx("AdamW")?;
-    let mut rng = stream_rng(config.seed(), STREAM_BATCH);
-    let validation = held_out(&ex, config.validation_fraction());
-    let mut order: Vec<u32> = (0..b.n_labelled as u32)
-        .filter(|i| !validation.contains(&(*i as usize)))
-        .collect();
-    if order.is_empty() {
-        return Err(Error::InvalidData {
-            trajectory: "training set".into(),
-            reason: "no labelled window is left for the fit after the held-out part".into(),
-        });
-    }
-    let mut pair_order: Vec<u32> = (0..b.n_pairs as u32).collect();
-    let bs = config.batch_size();
-    let mut epochs = Vec::with_capacity(config.epochs());
-    let mut step = 0u64;
-    for epoch in 0..config.epochs() {
-        order.shuffle(&mut rng);
-        pair_order.shuffle(&mut rng);
-        let (mut sum_t, mut sum_d, mut sum_p, mut batches) = (0.0, 0.0, 0.0, 0usize);
-        for (i, chunk) in order.chunks(bs).enumerate() {
-            let rows = Tensor::from_slice(chunk, chunk.len(), &Device::Cpu).ctx("batch")?;
-            let pair_rows = if b.n_pairs > 0 && config.physics_weight() > 0.0 {
-                let idx: Vec<u32> = (0..chunk.len())
-                    .map(|j| pair_order[(i * bs + j) % b.n_pairs])
-                    .collect();
-                Some(Tensor::from_vec(idx, chunk.len(), &Device::Cpu).ctx("batch")?)
-            } else {
-                None
-            };
-            let (total, data, physics) = loss(
-                config,
-                &shape,
-                params.as_tensor(),
-                &b,
-                &rows,
-                pair_rows.as_ref(),
-            )
-            .ctx("window loss")?;
-            let total_value = total
-                .to_dtype(DType::F64)
-                .and_then(|t| t.to_scalar::<f64>())
-                .ctx("window loss")?;
-            if !total_value.is_finite() {
-                return Err(Error::NonFiniteLoss {
-                    step,
-                    epoch,
-                    term: "total",
-                    value: total_value,
-                });
-            }
-            let mut grads = total.backward().ctx("backward pass")?;
-            let Some(g) = grads.get(params.as_tensor()) else {
-                return Err(Error::NonFiniteGradient {
-                    step,
-                    epoch,
-                    parameter: "all parameters (no gradient reached them)".into(),
-                });
-            };
-            let norm_g = global_norm(&[g]).ctx("gradient norm")?;
-            if !norm_g.is_finite() {
-                return Err(Error::NonFiniteGradient {
-                    step,
-                    epoch,
-                    parameter: "global norm".into(),
-                });
-            }
-            let clipped = clip_to_norm(g, norm_g, GRAD_CLIP_NORM).ctx("clipping")?;
-            grads.insert(params.as_tensor(), clipped);
-            opt.step(&grads).ctx("AdamW step")?;
-            step += 1;
-            sum_t += total_value;
-            sum_d += data;
-            sum_p += physics;
-            batches += 1;
+    let mut trainer = WindowTrainer::new(config, training)?;
+    for _ in 0..config.epochs() {
+        for _ in 0..trainer.steps_per_epoch() {
+            trainer.step()?;
         }
-        let n = batches.max(1) as f64;
-        let row = WindowEpoch {
-            epoch,
-            total: sum_t / n,
-            data: sum_d / n,
-            physics: sum_p / n,
-        };
-        progress(&row);
-        epochs.push(row);
+        if let Some(row) = trainer.epochs().last() {
+            progress(row);
+        }
     }
-    let variance_scale =
-        calibrate(&shape, params.as_tensor(), &b, &validation).ctx("variance calibration")?;
-    let weights = InferenceWeights::from_params(shape, params.as_tensor()).ctx("weights")?;
-    let report = WindowTraining {
-        epochs,
-        steps: step,
-        labelled: b.n_labelled - validation.len(),
-        pairs: b.n_pairs,
-        validation: validation.len(),
-        variance_scale,
-    };
-    Ok((
-        WindowModel::from_parts(config.clone(), ex.layout, norm, weights, variance_scale),
-        report,
-    ))
+    trainer.finish()
 }
 
 /// Range of the variance calibration factor.
@@ -350,24 +388,27 @@ fn held_out(ex: &Examples, fraction: f64) -> Vec<usize> {
 /// [`VARIANCE_SCALE_RANGE`]: the factor that makes the learned variances match the errors
 /// on data the fit did not see (1 without held-out windows).
 fn calibrate(
-    shape: &MlpShape,
-    params: &Tensor,
-    b: &Batches,
+    weights: &InferenceWeights,
+    set: &TrainingSet,
     validation: &[usize],
 ) -> candle_core::Result<[f64; 3]> {
     if validation.is_empty() {
         return Ok([1.0; 3]);
     }
-    let idx: Vec<u32> = validation.iter().map(|i| *i as u32).collect();
-    let rows = Tensor::from_vec(idx, validation.len(), &Device::Cpu)?;
-    let out = forward(shape, params, &b.x.index_select(&rows, 0)?)?;
-    let y = b.y.index_select(&rows, 0)?;
-    let s = out
-        .narrow(1, 3, 3)?
-        .clamp(LOG_VARIANCE_RANGE.0 as f32, LOG_VARIANCE_RANGE.1 as f32)?;
-    let z = ((y - out.narrow(1, 0, 3)?)?.sqr()? * s.neg()?.exp()?)?;
-    let c = z.mean(0)?.to_dtype(DType::F64)?.to_vec1::<f64>()?;
-    Ok(std::array::from_fn(|i| {
-        c[i].clamp(VARIANCE_SCALE_RANGE.0, VARIANCE_SCALE_RANGE.1)
-    }))
+    let d = set.d;
+    let rows: Vec<f32> = validation
+        .iter()
+        .flat_map(|&i| set.x[i * d..(i + 1) * d].iter().copied())
+        .collect();
+    let out = weights.forward_rows(&rows, validation.len())?;
+    let (lo, hi) = LOG_VARIANCE_RANGE;
+    let mut sum = [0.0f64; 3];
+    for (o, &i) in out.chunks_exact(OUTPUT_DIM).zip(validation) {
+        for (c, acc) in sum.iter_mut().enumerate() {
+            let err = f64::from(set.y[3 * i + c]) - f64::from(o[c]);
+            *acc += err * err * (-f64::from(o[3 + c]).clamp(lo, hi)).exp();
+        }
+    }
+    let n = validation.len() as f64;
+    Ok(sum.map(|s| (s / n).clamp(VARIANCE_SCALE_RANGE.0, VARIANCE_SCALE_RANGE.1)))
 }
