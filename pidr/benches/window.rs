@@ -7,7 +7,9 @@
 //!   components with the log-variance clamped to [-12, 8]) and 256 physics pairs (512 more rows
 //!   of 184 through the same MLP; r = C_b v_b - C_a v_a - Delta v, sigma_p = 0.05 m/s), total =
 //!   3 L_d + 2 L_p, gradient of all 40 966 parameters, global-norm clip 1.0, AdamW (lr 1e-3,
-//!   weight decay 1e-5); after 20 warm-up steps, so the batches cycle through the epoch;
+//!   weight decay 1e-5); after 20 warm-up steps, the batches cycling through the epochs (an
+//!   epoch's shorter last batch is run but not timed); it also prints the median and minimum
+//!   of 200 single steps, the peer's statistics;
 //! - `window/features_2x300s`: building the training examples alone (the features of the
 //!   labelled windows and of both windows of every physics pair, the pairs' attitudes);
 //! - `window/train_1_epoch_2x300s`, `window/train_3_epochs_2x300s`: whole trainings (examples,
@@ -67,14 +69,39 @@ fn window(c: &mut Criterion) {
     let three_epochs = WindowConfig::default().with_epochs(3).expect("valid");
     let mut g = c.benchmark_group("window");
     g.sample_size(40).measurement_time(Duration::from_secs(5));
+    // one full step: an epoch's last batch is shorter (80 windows here) and is run but not
+    // timed, so every timed step has the JAX peer's shapes
     let mut trainer = WindowTrainer::new(&WindowConfig::default(), &data).expect("valid data");
     for _ in 0..20 {
         trainer.step().expect("finite warm-up");
     }
+    let bs = WindowConfig::default().batch_size();
+    let mut full_step = move || loop {
+        let t0 = std::time::Instant::now();
+        let s = black_box(trainer.step().expect("finite step"));
+        let dt = t0.elapsed();
+        if s.rows == bs && s.pairs == bs {
+            return dt;
+        }
+    };
     g.bench_function("step", |b| {
-        b.iter(|| black_box(trainer.step().expect("finite step")))
+        b.iter_custom(|iters| (0..iters).map(|_| full_step()).sum())
     });
+    // the JAX peer's statistic too: median and minimum of 200 single full steps
+    let mut times: Vec<f64> = (0..200).map(|_| full_step().as_secs_f64() * 1e3).collect();
+    times.sort_by(f64::total_cmp);
+    eprintln!(
+        "window/step, 200 single steps: median {:.3} ms, min {:.3} ms",
+        times[100], times[0]
+    );
     g.sample_size(10).measurement_time(Duration::from_secs(20));
+    let ex = examples::build(&one_epoch, &data).expect("builds");
+    eprintln!(
+        "examples: {} labelled windows, {} pairs ({} windows)",
+        ex.labelled.len(),
+        ex.pairs.len(),
+        ex.labelled.len() + 2 * ex.pairs.len()
+    );
     g.bench_function("features_2x300s", |b| {
         b.iter(|| black_box(examples::build(&one_epoch, &data).expect("builds")))
     });

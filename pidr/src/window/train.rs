@@ -84,6 +84,10 @@ pub struct WindowStepLoss {
     pub step: u64,
     /// Epoch it belongs to (0-based).
     pub epoch: usize,
+    /// Labelled windows in the batch (the batch size but for an epoch's last batch).
+    pub rows: usize,
+    /// Physics pairs in the batch.
+    pub pairs: usize,
     /// Weighted total.
     pub total: f64,
     /// Data loss.
@@ -245,6 +249,7 @@ impl WindowTrainer {
         let bs = self.config.batch_size();
         let (i, epoch, step) = (self.batch, self.epoch, self.step);
         let rows = &self.order[i * bs..((i + 1) * bs).min(self.order.len())];
+        let n_rows = rows.len();
         self.pair_batch.clear();
         if self.use_physics {
             let pair_order = &self.pair_order;
@@ -303,6 +308,8 @@ impl WindowTrainer {
         Ok(WindowStepLoss {
             step,
             epoch,
+            rows: n_rows,
+            pairs: self.pair_batch.len(),
             total: loss.total,
             data: loss.data,
             physics: loss.physics,
