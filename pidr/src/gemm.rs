@@ -308,34 +308,63 @@ fn tile<L: Lanes, const R: usize, const NV: usize>(
     }
 }
 
-/// All tiles of one panel.
+/// One tile of `r` (1..=6) rows and a panel of `width` (8 or 16) columns.
 #[inline(always)]
-fn panel<L: Lanes, const NV: usize>(simd: L, p: &mut Product<'_>, j0: usize, data: &[f32]) {
-    let m = p.m;
-    let mut i0 = 0;
-    while i0 + TILE_ROWS <= m {
-        tile::<L, TILE_ROWS, NV>(simd, p, i0, (j0, data));
-        i0 += TILE_ROWS;
+fn tile_any<L: Lanes>(
+    simd: L,
+    p: &mut Product<'_>,
+    (i0, r): (usize, usize),
+    (j0, width, data): (usize, usize, &[f32]),
+) {
+    macro_rules! rows {
+        ($nv:literal) => {
+            match r {
+                1 => tile::<L, 1, $nv>(simd, p, i0, (j0, data)),
+                2 => tile::<L, 2, $nv>(simd, p, i0, (j0, data)),
+                3 => tile::<L, 3, $nv>(simd, p, i0, (j0, data)),
+                4 => tile::<L, 4, $nv>(simd, p, i0, (j0, data)),
+                5 => tile::<L, 5, $nv>(simd, p, i0, (j0, data)),
+                _ => tile::<L, TILE_ROWS, $nv>(simd, p, i0, (j0, data)),
+            }
+        };
     }
-    match m - i0 {
-        0 => {}
-        1 => tile::<L, 1, NV>(simd, p, i0, (j0, data)),
-        2 => tile::<L, 2, NV>(simd, p, i0, (j0, data)),
-        3 => tile::<L, 3, NV>(simd, p, i0, (j0, data)),
-        4 => tile::<L, 4, NV>(simd, p, i0, (j0, data)),
-        _ => tile::<L, 5, NV>(simd, p, i0, (j0, data)),
+    if width == 2 * LANES {
+        rows!(2)
+    } else {
+        rows!(1)
     }
 }
 
+/// The loop order: with op(A) = A, a tile's rows of A stay in L1 while every panel of B (a
+/// weight matrix, in L2) passes by; with op(A) = A^T, one panel of B stays in L1 while the
+/// tiles pass by.
 #[inline(always)]
 fn run<L: Lanes>(simd: L, mut p: Product<'_>) {
     let b = p.b;
-    for (j0, width, off) in b.panels() {
-        let data = &b.data[off..off + width * b.k];
-        if width == 2 * LANES {
-            panel::<L, 2>(simd, &mut p, j0, data);
-        } else {
-            panel::<L, 1>(simd, &mut p, j0, data);
+    let m = p.m;
+    let tiles =
+        (0..m.div_ceil(TILE_ROWS)).map(|t| (t * TILE_ROWS, (m - t * TILE_ROWS).min(TILE_ROWS)));
+    match p.lhs {
+        Lhs::Rows(_) => {
+            let panels: Vec<(usize, usize, usize)> = b.panels().collect();
+            for tile in tiles {
+                for &(j0, width, off) in &panels {
+                    tile_any(
+                        simd,
+                        &mut p,
+                        tile,
+                        (j0, width, &b.data[off..off + width * b.k]),
+                    );
+                }
+            }
+        }
+        Lhs::Cols(_) => {
+            for (j0, width, off) in b.panels() {
+                let data = &b.data[off..off + width * b.k];
+                for tile in tiles.clone() {
+                    tile_any(simd, &mut p, tile, (j0, width, data));
+                }
+            }
         }
     }
 }
