@@ -215,7 +215,11 @@ fn carry(
     let imu = &tr.imu;
     let mut c = gt0.c_b_n.matrix();
     for m in &forward[k0..a] {
-        c = c * *m;
+        // the product as first written (`c * R`), so the attitudes keep their bits
+        #[allow(clippy::assign_op_pattern)]
+        {
+            c = c * *m;
+        }
     }
     let c_a = c;
     let mut dv = Vector3::zeros();

@@ -9,9 +9,9 @@
 //! | physics, L_p | \|C_b v_b - C_a v_a - Delta v^n\|^2 / sigma_p^2, v = m + sd mu in m/s ([`super::examples`]) |
 //! | total | lambda_d L_d + lambda_p L_p |
 //!
-//! A step's loss and gradient come from the host pass of [`super::step`] (register-tiled
+//! A step's loss and gradient come from the host pass of `window::step` (register-tiled
 //! products, hand-written backward pass, two fixed halves of the batch side by side); the
-//! update is AdamW on the host ([`super::adamw`], candle-nn's arithmetic).
+//! update is AdamW on the host (`window::adamw`, candle-nn's arithmetic).
 //!
 //! After the fit, the learned variances are calibrated on held-out windows (the last
 //! `validation_fraction` of every training trajectory, not fitted): they are multiplied by
