@@ -18,7 +18,7 @@
 //! | [`layout`] | tensor column layout, normalisation, the f64 <-> f32 cast |
 //! | [`mlp`] | parameters, seeded init and dropout, graph pass with the time tangent |
 //! | `fused` | the same pass as one CustomOp with a hand-written backward (the fast path) |
-//! | `gemm` | CPU matrix products on f32 storage (shared by `fused` and the inference rows) |
+//! | `gemm` | CPU matrix products on f32 storage (shared by `fused`, the inference rows and the window network's training step) |
 //! | [`physics`] | strapdown residuals on plain tensors (3D DCM form; planar) |
 //! | `physics_fused` | the 3D physics loss as one CustomOp with a hand-written backward |
 //! | [`loss`] | data and physics losses, their weighted total |
