@@ -144,12 +144,14 @@ mod tests {
         };
         let got: Vec<f64> = METRICS.iter().map(|m| (m.of)(&e)).collect();
         assert_eq!(got, [1.0, 2.0, 3.0, 4.0, 6.0, 7.0]);
-        // a stored evaluation from before the literature's metrics: NaN, not 0
+        // a stored evaluation from before the literature's metrics: drift from its own FDE and
+        // D (3 / 5 = 60 %), RTE NaN (its series is not stored), not 0
         let old = Evaluation {
             drift_pct: None,
             rte_m: None,
             ..e
         };
-        assert!(METRICS[4..].iter().all(|m| (m.of)(&old).is_nan()));
+        assert_eq!((METRICS[4].of)(&old), 60.0);
+        assert!((METRICS[5].of)(&old).is_nan());
     }
 }
