@@ -99,14 +99,20 @@ pub fn motion_start(v: &[Vec3<nav::Nav>], t: &[f64], moving_speed: f64) -> Optio
         .map(|j| t[j])
 }
 
-/// Roll and pitch from the mean specific force of samples (f^b = -C_n^b g).
+/// Roll and pitch from a mean specific force at rest f (body FRD; f^b = -C_n^b g):
+/// roll = atan2(-f_y, -f_z), pitch = atan2(f_x, sqrt(f_y^2 + f_z^2)).
+pub fn level_from(f: [f64; 3]) -> (f64, f64) {
+    ((-f[1]).atan2(-f[2]), f[0].atan2(f[1].hypot(f[2])))
+}
+
+/// Roll and pitch from the mean specific force of samples ([`level_from`]).
 pub fn level_of(imu: &[ImuSample]) -> (f64, f64) {
     let n = imu.len().max(1) as f64;
     let f = imu
         .iter()
         .fold(Vec3::<nav::Body>::new(0.0, 0.0, 0.0), |a, s| a + s.f_b)
         * (1.0 / n);
-    ((-f.y()).atan2(-f.z()), f.x().atan2(f.y().hypot(f.z())))
+    level_from(f.to_array())
 }
 
 /// The derived attitudes and how the initial heading came out.

@@ -131,11 +131,10 @@ impl StaticWindow {
     pub fn duration(&self) -> f64 {
         self.t_s[1] - self.t_s[0]
     }
-    /// Roll and pitch from the mean specific force at rest (f^b = -C_n^b g):
-    /// roll = atan2(-f_y, -f_z), pitch = atan2(f_x, sqrt(f_y^2 + f_z^2)) \[rad\].
+    /// Roll and pitch from the mean specific force at rest
+    /// ([`super::derive::level_from`]) \[rad\].
     pub fn level(&self) -> (f64, f64) {
-        let f = self.f_mean;
-        ((-f[1]).atan2(-f[2]), f[0].atan2(f[1].hypot(f[2])))
+        super::derive::level_from(self.f_mean)
     }
 }
 
