@@ -5,12 +5,14 @@
 
 pub mod cli;
 pub mod commands;
+pub mod data;
 pub mod dataset_dir;
 pub mod errors;
 pub mod experiments;
 pub mod export;
-pub mod external;
 pub mod import;
+pub mod methods;
 pub mod output;
 pub mod registry;
 pub mod sweep;
+pub mod vocabulary;

@@ -29,7 +29,7 @@ fn a_written_dataset_holds_the_studys_records_and_trains() {
     );
     assert_eq!(file.names(), ["R1", "R2", "R3", "R4", "R5", "R6"]);
     assert_eq!(file.splits[0].train, ["R1", "R4"]);
-    let records = benchmarks::experiments::data::load_dataset("rosbot-reruns", 2).unwrap();
+    let records = benchmarks::data::simulated::load_dataset("rosbot-reruns", 2).unwrap();
     for t in &file.trajectories {
         let dir = out.join(&t.dir);
         let imus: Vec<String> = std::fs::read_dir(&dir)
@@ -206,7 +206,7 @@ fn the_ins_on_an_exported_trajectory_reproduces_the_report_cell() {
     // the reference of the study's cells: the noise-free truth at the GT epochs
     let truth = sim::io::read_poses(&dir.join("truth.csv")).unwrap();
     let gt = sim::io::read_poses(&dir.join("gt.csv")).unwrap();
-    let at_gt = benchmarks::experiments::data::truth_at_epochs(&truth, &gt);
+    let at_gt = benchmarks::vocabulary::record::truth_at_epochs(&truth, &gt);
     let reference = root.path().join("truth-at-gt.csv");
     sim::io::write_poses(&reference, &at_gt, false).unwrap();
     let est = root.path().join("ins.csv").display().to_string();
@@ -225,12 +225,11 @@ fn the_ins_on_an_exported_trajectory_reproduces_the_report_cell() {
     let reference = reference.display().to_string();
     let cli = common::evaluate(&["--planar", "--estimate", &est, "--truth", &reference]);
     // the report's cell, computed as `reproduce` computes it
-    let records = benchmarks::experiments::data::load_dataset("rosbot", 1).unwrap();
-    let cell = benchmarks::experiments::methods::run_baseline(
+    let records = benchmarks::data::simulated::load_dataset("rosbot", 1).unwrap();
+    let cell = benchmarks::methods::shared::run_baseline(
         &baselines::BaselinesConfig::default(),
         baselines::Method::Ins2d,
         "2D INS",
-        None,
         &records["R2"],
     )
     .unwrap();
@@ -281,12 +280,11 @@ fn benchmark_scores_a_dataset_folder_beside_the_floors() {
         !md.contains("| PiDR") && !md.contains("paper") && !md.contains("Improvement"),
         "{md}"
     );
-    let records = benchmarks::experiments::data::load_dataset("rosbot", 1).unwrap();
-    let ins = benchmarks::experiments::methods::run_baseline(
+    let records = benchmarks::data::simulated::load_dataset("rosbot", 1).unwrap();
+    let ins = benchmarks::methods::shared::run_baseline(
         &baselines::BaselinesConfig::default(),
         baselines::Method::Ins2d,
         "2D INS",
-        None,
         &records["R3"],
     )
     .unwrap();

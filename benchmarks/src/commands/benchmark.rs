@@ -4,8 +4,8 @@
 //! the same kind of tables, figures and report as `reproduce`.
 
 use crate::cli::BenchmarkArgs;
+use crate::data::disk::records_from_dir;
 use crate::dataset_dir::DatasetFile;
-use crate::experiments::disk::records_from_dir;
 use crate::experiments::parts;
 use crate::experiments::profile::Profile;
 use crate::experiments::render;
@@ -19,7 +19,7 @@ use std::path::Path;
 use std::time::Instant;
 
 /// The methods whose filter is matched to the recording IMU's noise densities and bias sigmas
-/// (`experiments::learned::pidr_ekf_config`): they cannot run without them.
+/// (`methods::pidr_ekf::pidr_ekf_config`): they cannot run without them.
 const NEEDS_IMU_FIGURES: [&str; 2] = [
     crate::registry::names::PIDR_EKF_ID,
     crate::registry::names::WINDOW_EKF_ID,
@@ -35,8 +35,8 @@ fn check_imu_figures(
     profile: &Profile,
     methods: &[String],
     platform: sim::datasets::Platform,
-    train: &[crate::experiments::data::TrajectoryRecord],
-    test: &[crate::experiments::data::TrajectoryRecord],
+    train: &[crate::vocabulary::record::TrajectoryRecord],
+    test: &[crate::vocabulary::record::TrajectoryRecord],
 ) -> Result<()> {
     let ids: Vec<String> = if methods.is_empty() {
         profile.methods(platform).to_vec()

@@ -3,9 +3,6 @@
 //! | module | job |
 //! |---|---|
 //! | [`profile`] | quick / paper profiles (data files) |
-//! | [`data`] | simulate the built-in datasets, cut them into trajectories |
-//! | [`disk`] | trajectories of a dataset folder on disk (`pidr-bench benchmark`) |
-//! | [`methods`] | run every method on a trajectory and score it |
 //! | [`reference`](mod@reference) | unaided-INS drift reference curves (linear covariance analysis along the true path) |
 //! | [`study`] | shared context: datasets and trained models, computed once |
 //! | [`parts`] | the five parts: rosbot, auv, crossval, ablation, protocols; and the benchmark of a dataset folder |
@@ -14,12 +11,7 @@
 //! | [`render`] | tables, figures and the report from stored results |
 //! | [`sweep`] | the study's sweeps: grid parameters applied to a dataset, every method of a run point |
 //! | [`sweep_render`] | the curves of a finished sweep |
-//! | [`learned`] | the learned methods' registry entries: running networks and PiDR-EKF |
 
-pub mod data;
-pub mod disk;
-pub mod learned;
-pub mod methods;
 pub mod paper;
 pub mod parts;
 pub mod profile;
@@ -29,4 +21,3 @@ pub mod results;
 pub mod study;
 pub mod sweep;
 pub mod sweep_render;
-pub mod window;

@@ -2,12 +2,16 @@
 //! a trajectory (MoRPI finding no periodic peaks on an AUV mission, say) becomes a note, not a
 //! failure of the study.
 
-use super::data::{simulate_records, TrajectoryRecord};
-use super::methods::{names, run_floors, run_model, track_of, Evaluation};
 use super::reference::reference_curve;
 use super::results::{Group, PartResults};
 use super::study::Study;
+use crate::data::simulated::simulate_records;
+use crate::methods::floors::run_floors;
+use crate::methods::networks::run_model;
 use crate::registry::{Cells, MethodContext, Split};
+use crate::vocabulary::evaluation::{track_of, Evaluation};
+use crate::vocabulary::names;
+use crate::vocabulary::record::TrajectoryRecord;
 use anyhow::{Context, Result};
 use pidr::{ModelKind, Variant};
 use std::collections::BTreeMap;
@@ -272,7 +276,7 @@ pub fn crossval(study: &mut Study) -> Result<PartResults> {
         part.trainings.push(rec);
         let mut g = Group::new(name, names_of(&train), names_of(&test));
         push_floors(&mut g, &mut part.notes, &train, &test);
-        let noise = crate::experiments::learned::pidr_ekf_noise(&model, &train);
+        let noise = crate::methods::pidr_ekf::pidr_ekf_noise(&model, &train);
         for r in &test {
             push(
                 &mut g,
@@ -286,12 +290,7 @@ pub fn crossval(study: &mut Study) -> Result<PartResults> {
                 &mut part.notes,
                 names::PIDR_EKF,
                 &r.name,
-                crate::experiments::learned::run_pidr_ekf(
-                    &model,
-                    &study.profile.pidr_ekf,
-                    &noise,
-                    r,
-                ),
+                crate::methods::pidr_ekf::run_pidr_ekf(&model, &study.profile.pidr_ekf, &noise, r),
             );
         }
         // the windowed method where the profile runs it on the AUV: the question the Sets
@@ -306,14 +305,14 @@ pub fn crossval(study: &mut Study) -> Result<PartResults> {
             let (wm, rec) = study.train_window(&label, &train)?;
             part.trainings.push(rec);
             let section = study.profile.pidr_ekf;
-            let nhc = crate::experiments::window::nhc_of(&study.profile.baselines);
+            let nhc = crate::methods::window_ekf::nhc_of(&study.profile.baselines);
             for r in &test {
                 push(
                     &mut g,
                     &mut part.notes,
                     names::WINDOW_EKF,
                     &r.name,
-                    crate::experiments::window::run_window_ekf(&wm, &section, nhc, r),
+                    crate::methods::window_ekf::run_window_ekf(&wm, &section, nhc, r),
                 );
             }
         }
@@ -446,7 +445,7 @@ fn same_motion_auv_records(
             sim::ImuStreams::Rates,
         )
         .with_context(|| format!("re-recording {}", scenario.name()))?;
-        out.extend(super::data::records_of(
+        out.extend(crate::data::simulated::records_of(
             &recording,
             &scenario,
             baselines::metrics::ErrorPlane::Spatial,

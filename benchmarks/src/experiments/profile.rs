@@ -34,9 +34,9 @@ pub struct ProfileSpec {
     /// Which dataset variant each platform's parts use.
     #[serde(default)]
     pub datasets: DatasetsSpec,
-    /// Outside methods run as commands (see [`crate::external`]).
+    /// Outside methods run as commands (see [`crate::methods::external`]).
     #[serde(default)]
-    pub external: Vec<crate::external::ExternalSpec>,
+    pub external: Vec<crate::methods::external::ExternalSpec>,
     /// The methods of the study's tables, per platform (registry ids).
     #[serde(default)]
     pub methods: MethodsSpec,
@@ -121,7 +121,7 @@ pub struct Profile {
     /// Baselines configuration.
     pub baselines: baselines::BaselinesConfig,
     /// PiDR-EKF configuration (the filter's mechanization and IMU noise are set per
-    /// recording, see `experiments::learned::pidr_ekf_config`).
+    /// recording, see `methods::pidr_ekf::pidr_ekf_config`).
     pub pidr_ekf: pidr::PidrEkfConfig,
     /// The windowed network's configuration (seeded by the study).
     pub window: pidr::window::WindowConfig,
@@ -130,7 +130,7 @@ pub struct Profile {
     /// The dataset variant of each platform.
     pub datasets: Datasets,
     /// Outside methods, scored beside the built-in ones in every group.
-    pub externals: Vec<crate::external::External>,
+    pub externals: Vec<crate::methods::external::External>,
     /// The built-in and outside methods.
     pub registry: crate::registry::Registry,
     /// The ids of the robot tables' methods, floors first, in registry order.
@@ -205,7 +205,7 @@ impl Profile {
             .check()
             .with_context(|| format!("{origin}: section [window]"))?;
         let externals = {
-            let mut v: Vec<crate::external::External> = Vec::new();
+            let mut v: Vec<crate::methods::external::External> = Vec::new();
             for e in &spec.external {
                 let x = e
                     .check()

@@ -5,7 +5,7 @@
 //! straight-path closed forms of docs/physics.md section 3 they see the heading modulate the
 //! body-fixed biases.
 
-use super::data::TrajectoryRecord;
+use crate::vocabulary::record::TrajectoryRecord;
 use anyhow::Result;
 use baselines::drift::{
     planar_path_reference, spatial_path_reference, PlanarPathSample, SpatialPathSample,

@@ -1,7 +1,7 @@
 //! The stored results of a study: plain serialisable data, written as `results/study.json` so
 //! that `pidr-bench report` can re-render every table and figure without recomputing.
 
-use super::methods::Evaluation;
+use crate::vocabulary::evaluation::Evaluation;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 

@@ -1,9 +1,10 @@
 //! The context of one `reproduce` run: profile, seed, simulated datasets and trained models,
 //! each computed once and shared by the parts that need them.
 
-use super::data::{load_dataset, TrajectoryRecord};
 use super::profile::Profile;
 use super::results::TrainingRecord;
+use crate::data::simulated::load_dataset;
+use crate::vocabulary::record::TrajectoryRecord;
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use pidr::{ModelKind, PidrConfig, TrainedModel};
@@ -61,7 +62,7 @@ impl Study {
     /// I/O.
     pub fn external_work(&mut self, what: &str) -> Result<std::path::PathBuf> {
         if self.external_root.is_none() {
-            self.external_root = Some(crate::external::work_root()?);
+            self.external_root = Some(crate::methods::external::work_root()?);
         }
         let root = self.external_root.clone().unwrap_or_default();
         let n = std::fs::read_dir(&root).map_or(0, |d| d.count());
@@ -80,7 +81,7 @@ impl Study {
     /// The training's failure, with the command's stderr lines.
     pub fn external_model(
         &mut self,
-        ext: &crate::external::External,
+        ext: &crate::methods::external::External,
         training: &[TrajectoryRecord],
     ) -> Result<std::path::PathBuf> {
         let key = format!("{}|{}", ext.id, data_identity(training));

@@ -11,15 +11,16 @@
 //! split), `max_epochs`, `inputs` (what the networks see: `all`, `time_only`, `no_time`, the
 //! ablation's controls). Methods: every id of the registry ([`crate::registry::BUILTIN`]: the
 //! floors, the baselines, the learned methods) and the ids of the profile's outside methods
-//! (`[[external]]`, see [`crate::external`]). Each run simulates the base dataset with its own
+//! (`[[external]]`, see [`crate::methods::external`]). Each run simulates the base dataset with its own
 //! seed, trains what it needs and scores every method on the primary split's test trajectories;
 //! rows are the test-set means of `prmse_m`, `mate_m`, `fde_m`, `tde_pct`.
 
-use super::data::{simulate_records, TrajectoryRecord};
-use super::methods::Evaluation;
 use super::profile::Profile;
+use crate::data::simulated::simulate_records;
 use crate::registry::{MethodContext, Split};
 use crate::sweep::{ParamKind, ResultRow, RunPoint, SweepSchema};
+use crate::vocabulary::evaluation::Evaluation;
+use crate::vocabulary::record::TrajectoryRecord;
 use anyhow::{bail, Context, Result};
 use pidr::ModelKind;
 use std::sync::Arc;
@@ -62,7 +63,7 @@ pub fn run_records(
         train_names.truncate(k.max(1) as usize);
     }
     let wanted: Vec<&String> = train_names.iter().chain(split.test.iter()).collect();
-    let plane = crate::experiments::data::plane_of(base);
+    let plane = crate::vocabulary::record::plane_of(base);
     let mut by_scenario: std::collections::BTreeMap<String, Vec<(String, String)>> =
         Default::default();
     for name in wanted {
@@ -279,12 +280,12 @@ pub fn run_point(base: &str, profile: &Profile, run: &RunPoint) -> Result<Vec<Re
 /// An outside method trained on `train` and run on every `test` record, in a scratch folder
 /// removed afterwards; each trajectory's result (a failure kept, not raised).
 fn run_external(
-    ext: &crate::external::External,
+    ext: &crate::methods::external::External,
     train: &[TrajectoryRecord],
     test: &[TrajectoryRecord],
     seed: u64,
 ) -> Vec<Result<Evaluation>> {
-    let root = match crate::external::work_root() {
+    let root = match crate::methods::external::work_root() {
         Ok(r) => r,
         Err(e) => return test.iter().map(|_| Err(anyhow::anyhow!("{e:#}"))).collect(),
     };

@@ -20,8 +20,9 @@
 //! reaches `max_runner_up` of the peak (a periodic motion whose period the log cannot tell
 //! apart): the error names the numbers, and a measured offset can then be given in the map.
 
+use super::kinematics::wrap;
 use anyhow::{bail, Result};
-use nav::{ImuSample, Nav, Vec3};
+use nav::{Nav, Vec3};
 
 /// Settings of the alignment (the map's optional `[align]` table).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Deserialize)]
@@ -121,7 +122,7 @@ pub struct Alignment {
 /// The course rate c_j at every reference epoch (see the module doc), averaged over S.
 fn course_rate(t: &[f64], p: &[Vec3<Nav>], moving_speed: f64, smooth: f64) -> Vec<f64> {
     let n = t.len();
-    let v = super::derive::velocities(p, t);
+    let v = super::kinematics::velocities(p, t);
     let chi: Vec<Option<f64>> = v
         .iter()
         .map(|v| (v.x().hypot(v.y()) >= moving_speed).then(|| v.y().atan2(v.x())))
@@ -145,27 +146,6 @@ fn course_rate(t: &[f64], p: &[Vec3<Nav>], moving_speed: f64, smooth: f64) -> Ve
                 t.partition_point(|&x| x <= t[j] + 0.5 * smooth),
             );
             raw[a..b].iter().sum::<f64>() / (b - a).max(1) as f64
-        })
-        .collect()
-}
-
-/// An angle wrapped to (-pi, pi].
-pub fn wrap(a: f64) -> f64 {
-    let two_pi = 2.0 * std::f64::consts::PI;
-    let w = (a + std::f64::consts::PI).rem_euclid(two_pi) - std::f64::consts::PI;
-    if w <= -std::f64::consts::PI {
-        w + two_pi
-    } else {
-        w
-    }
-}
-
-/// The yaw rate about the vertical of every IMU sample: roll, pitch and gyro bias given.
-pub fn vertical_rate(imu: &[ImuSample], roll: f64, pitch: f64, bias: [f64; 3]) -> Vec<f64> {
-    imu.iter()
-        .map(|s| {
-            let w = s.w_b.to_array();
-            ((w[1] - bias[1]) * roll.sin() + (w[2] - bias[2]) * roll.cos()) / pitch.cos()
         })
         .collect()
 }

@@ -27,7 +27,7 @@
 //!
 //! The gyro heading ignores the Earth rate (at most 15 deg/h), so it suits short recordings.
 
-use super::align::{vertical_rate, wrap};
+use super::kinematics::{vertical_rate, wrap};
 use anyhow::{bail, Result};
 use nav::{Euler, ImuSample, PoseSample, Vec3};
 
@@ -75,21 +75,6 @@ impl DeriveSpec {
         }
         Ok(())
     }
-}
-
-/// Velocities by differencing.
-pub fn velocities(p: &[Vec3<nav::Nav>], t: &[f64]) -> Vec<Vec3<nav::Nav>> {
-    let n = p.len();
-    (0..n)
-        .map(|k| {
-            let (a, b) = (k.saturating_sub(1), (k + 1).min(n - 1));
-            if a == b {
-                Vec3::new(0.0, 0.0, 0.0)
-            } else {
-                (p[b] - p[a]) * (1.0 / (t[b] - t[a]))
-            }
-        })
-        .collect()
 }
 
 /// The first epoch whose speed reaches `moving_speed` (the motion's start), if any.

@@ -11,6 +11,7 @@
 //! | [`statics`] | the static window: level, gyro bias, white-noise densities |
 //! | [`align`] | the reference's clock offset from the data (`time_offset_s = "auto"`) |
 //! | [`derive`](mod@derive) | GT velocity and attitude where the reference has positions only |
+//! | [`kinematics`] | an angle wrapped, the yaw rate about the vertical, velocities by differencing (shared by `align` and `derive`) |
 //! | [`figures`] | the IMU figures the filters use (static window over preset) |
 //!
 //! Order of work for one recording: the IMU log is read, its zero, bad and time-glitch packets
@@ -28,6 +29,7 @@ pub mod align;
 pub mod derive;
 pub mod figures;
 pub mod fixes;
+pub mod kinematics;
 pub mod map;
 pub mod packets;
 pub mod read;
@@ -216,7 +218,7 @@ pub fn import(
                 Some(w) => (w.level(), w.w_mean),
                 None => (derive::level_of(&imu), [0.0; 3]),
             };
-            let rate = align::vertical_rate(&imu, level.0, level.1, bias);
+            let rate = kinematics::vertical_rate(&imu, level.0, level.1, bias);
             let a = align::find_offset(&map.align, moving_speed, &imu_t, &rate, &t_rel, &p_all)
                 .with_context(|| {
                     format!(
@@ -261,7 +263,7 @@ pub fn import(
             (v, "velocity from the reference's columns")
         }
         None => (
-            derive::velocities(&p, &t),
+            kinematics::velocities(&p, &t),
             "velocity by central differences of the positions",
         ),
     };

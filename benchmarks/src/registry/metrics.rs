@@ -15,7 +15,7 @@
 //! `baselines::metrics` (`relative_trajectory_error`). A value missing from a stored evaluation
 //! (results written before the metric existed, an RTE of one epoch) reads as NaN.
 
-use crate::experiments::methods::Evaluation;
+use crate::vocabulary::evaluation::Evaluation;
 use anyhow::{bail, Result};
 use baselines::metrics::TrajectoryMetrics;
 

@@ -9,175 +9,27 @@
 //! for `navigate --show-config`. The built-in methods are [`BUILTIN`], in table order; a
 //! profile's outside methods (`[[external]]`) join them at run time in a [`Registry`].
 //!
-//! Adding a built-in method: its own module (the algorithm, in its crate, and its adapter
-//! functions beside the others in `experiments::methods` or `crate::experiments::learned`), and its entry
-//! in [`BUILTIN`]. Nothing else lists methods.
+//! Adding a built-in method: the algorithm in its crate, one file in `crate::methods` with its
+//! row and adapter functions, and the row's line in [`BUILTIN`]. Nothing else lists methods.
+//! The registry stands on `crate::methods` and `crate::vocabulary`; nothing below imports it.
 //!
 //! The metrics are [`METRICS`] (see [`metrics`]).
 
 mod builtin;
 pub mod metrics;
 
-pub use builtin::{names, BUILTIN};
+pub use builtin::BUILTIN;
 pub use metrics::{metric, Metric, METRICS};
 
-use crate::experiments::data::TrajectoryRecord;
-use crate::experiments::methods::Evaluation;
+pub use crate::vocabulary::method::{
+    Cells, Fit, Kind, MethodContext, MethodInfo, NavigateFn, NavigateInput, RunFn, Split, TrainFn,
+    TrainRequest,
+};
+pub use crate::vocabulary::names;
+
 use anyhow::{bail, Result};
-use nav::{ImuSample, PoseSample, Trajectory};
 use reports::Rgb;
 use sim::datasets::Platform;
-use std::path::Path;
-use std::sync::Arc;
-
-/// What a method is, for the reader of a table.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Kind {
-    /// A classical navigator (INS, MoRPI, an aided filter).
-    Baseline,
-    /// A trained network, alone or fused in a filter.
-    Learned,
-    /// A trivial predictor every method must beat (`baselines::floors`).
-    Floor,
-    /// A profile's outside method, run as a command (see [`crate::external`]).
-    External,
-}
-
-impl Kind {
-    /// The word shown in `--help` and the docs.
-    pub fn label(self) -> &'static str {
-        match self {
-            Self::Baseline => "baseline",
-            Self::Learned => "learned",
-            Self::Floor => "floor",
-            Self::External => "external",
-        }
-    }
-}
-
-/// What `pidr-bench train --method ID` fits and stores for `navigate --model`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Fit {
-    /// Nothing: the method runs from its configuration alone.
-    Nothing,
-    /// A network of this kind (checkpoint, loss curve, PiDR-EKF noise).
-    Network(pidr::ModelKind),
-    /// The MoRPI gain of this variant (`morpi.json`).
-    MorpiGain(baselines::Method),
-    /// The training runs' GT a floor is fitted on (`floor.json` and `floor-gt-*.csv`).
-    FloorGt,
-    /// The windowed network (`window.json`, `window.safetensors`).
-    Window,
-}
-
-/// A training/test split a method runs on.
-#[derive(Debug, Clone, Copy)]
-pub struct Split<'a> {
-    /// The dataset's name (labels of trainings).
-    pub dataset: &'a str,
-    /// Training records (their GT and IMU).
-    pub train: &'a [TrajectoryRecord],
-    /// Test records.
-    pub test: &'a [TrajectoryRecord],
-}
-
-impl Split<'_> {
-    /// The training trajectories' names joined by commas.
-    pub fn train_names(&self) -> String {
-        self.train
-            .iter()
-            .map(|r| r.name.as_str())
-            .collect::<Vec<_>>()
-            .join(",")
-    }
-}
-
-/// What a method may ask of the command running it: the profile's settings and trained
-/// networks (cached by the study, trained fresh by a sweep point).
-pub trait MethodContext {
-    /// The baselines configuration.
-    fn baselines(&self) -> &baselines::BaselinesConfig;
-    /// The PiDR-EKF configuration (the profile's `[pidr_ekf]`).
-    fn pidr_ekf(&self) -> &pidr::PidrEkfConfig;
-    /// A network of `kind` trained on `split.train` (the same one for every call with the
-    /// same kind and split).
-    ///
-    /// # Errors
-    /// Training failures.
-    fn network(&mut self, kind: pidr::ModelKind, split: &Split) -> Result<Arc<pidr::TrainedModel>>;
-    /// The windowed network trained on `split.train` (the same one for every call with the
-    /// same split).
-    ///
-    /// # Errors
-    /// Training failures.
-    fn window(&mut self, split: &Split) -> Result<Arc<pidr::window::WindowModel>>;
-}
-
-/// One result per test record (a failure is that record's failed cell); the outer error is a
-/// failure of the whole command (a training that failed).
-pub type Cells = Result<Vec<Result<Evaluation>>>;
-
-/// Runs a method on a split: fitted or trained on `split.train`, scored on `split.test`.
-pub type RunFn = fn(&mut dyn MethodContext, &Split) -> Cells;
-
-/// What `navigate` hands a method.
-#[derive(Debug, Clone, Copy)]
-pub struct NavigateInput<'a> {
-    /// The method's id.
-    pub id: &'a str,
-    /// IMU samples from the first GT epoch on.
-    pub imu: &'a [ImuSample],
-    /// The initial state (the first GT sample, at the first IMU epoch).
-    pub initial: &'a PoseSample,
-    /// The whole GT file.
-    pub gt: &'a [PoseSample],
-    /// The `--config` file's text and path.
-    pub config: Option<(&'a str, &'a Path)>,
-    /// The `--model` directory.
-    pub model: Option<&'a Path>,
-}
-
-/// Runs a method on one IMU file (`navigate`).
-pub type NavigateFn = fn(&NavigateInput) -> Result<Trajectory>;
-
-/// A built-in method.
-#[derive(Debug, Clone, Copy)]
-pub struct MethodInfo {
-    /// Id: the word on the command line, in profiles, sweep specs and sweep results.
-    pub id: &'static str,
-    /// Display name: the tables' rows and the figures' legends.
-    pub display: &'static str,
-    /// Baseline, learned or floor.
-    pub kind: Kind,
-    /// One line for `--help`.
-    pub summary: &'static str,
-    /// The profile table holding its settings (`baselines.<id>` is the `[<id>]` table of a
-    /// baselines config, which `navigate --config` also reads); `None` without settings.
-    pub config_section: Option<&'static str>,
-    /// Its colour in every figure.
-    pub colour: Rgb,
-    /// The paper's row name, where the paper reports it.
-    pub paper_row: Option<&'static str>,
-    /// Outputs one independent position per epoch (drawn as points, not a line).
-    pub pointwise: bool,
-    /// The platforms whose study tables run it when a profile names no methods.
-    pub platforms: &'static [Platform],
-    /// What `train` stores for it.
-    pub fit: Fit,
-    /// Runs it on a split.
-    pub run: RunFn,
-    /// Runs it on one IMU file.
-    pub navigate: NavigateFn,
-    /// Its `--config` keys with their defaults (a valid config file), given its id.
-    pub show_config: fn(&str) -> Result<String>,
-}
-
-impl MethodInfo {
-    /// Whether the study runs it on `platform` by default.
-    pub fn runs_on(&self, platform: Platform) -> bool {
-        self.platforms.contains(&platform)
-    }
-}
 
 /// The built-in method `id`.
 ///
@@ -325,7 +177,7 @@ impl Registry {
     ///
     /// # Errors
     /// An outside method whose id or display name is a built-in's.
-    pub fn new(externals: &[crate::external::External]) -> Result<Self> {
+    pub fn new(externals: &[crate::methods::external::External]) -> Result<Self> {
         let mut entries: Vec<Entry> = BUILTIN
             .iter()
             .map(|m| Entry {
@@ -434,6 +286,14 @@ mod tests {
                 m.id
             );
         }
+    }
+
+    #[test]
+    fn a_method_trains_exactly_when_it_has_a_fit_and_the_floors_agree() {
+        for m in &BUILTIN {
+            assert_eq!(m.train.is_some(), m.fit != Fit::Nothing, "{}", m.id);
+        }
+        assert_eq!(floor_names(), crate::methods::floors::FLOORS);
     }
 
     #[test]

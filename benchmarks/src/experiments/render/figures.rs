@@ -2,10 +2,10 @@
 //! curves.
 
 use super::{series, slug};
-use crate::experiments::methods::names;
 use crate::experiments::paper::MainTable;
 use crate::experiments::results::{Group, PartResults, TrainingRecord};
 use crate::registry::{paper_row, METRICS};
+use crate::vocabulary::names;
 use reports::{BarChart, BarGroup, LineChart, Section, Series, SeriesStyle, TrajectoryPlot};
 
 pub(super) fn part_figures(

@@ -14,10 +14,10 @@
 
 use super::failures::{self, FAILED};
 use super::{best_floor, failed_cell, improvement_cell, mean, method_label, runs, BELOW_FLOOR};
-use crate::experiments::methods::names;
 use crate::experiments::paper::MainTable;
 use crate::experiments::results::Group;
 use crate::registry::{paper_row, Metric, METRICS};
+use crate::vocabulary::names;
 use reports::{Cell, Table};
 
 /// How the per-metric tables of a group are laid out.
@@ -411,8 +411,8 @@ fn general_notes(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::experiments::methods::Evaluation;
     use crate::experiments::results::Failure;
+    use crate::vocabulary::evaluation::Evaluation;
 
     fn eval(method: &str, run: &str, v: f64) -> Evaluation {
         Evaluation {

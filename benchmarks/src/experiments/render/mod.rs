@@ -15,9 +15,9 @@ mod metric;
 mod runs;
 mod tables;
 
-use super::methods::Evaluation;
 use super::paper::{MainTable, PaperTables};
 use super::results::{Group, StudyResults};
+use crate::vocabulary::evaluation::Evaluation;
 use anyhow::{Context, Result};
 use reports::{Cell, Report, Section, Series, Table};
 use std::path::Path;

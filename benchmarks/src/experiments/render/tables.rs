@@ -5,9 +5,10 @@ use super::{
     below_floor, best_floor, failed_cell, improvement_cell, mean, mean_over_test, mean_prmse,
     BELOW_FLOOR,
 };
-use crate::experiments::methods::{names, Evaluation};
 use crate::experiments::paper::PaperTables;
 use crate::experiments::results::{Group, PartResults, StudyResults};
+use crate::vocabulary::evaluation::Evaluation;
+use crate::vocabulary::names;
 use reports::{Cell, Table};
 
 pub(super) fn training_table(part: &PartResults, paper: &PaperTables) -> Table {
@@ -290,7 +291,7 @@ pub(super) fn consistency_table(title: &str, g: &Group) -> Option<Table> {
             "NIS verdict".into(),
         ],
     );
-    let show = |s: &Option<crate::experiments::methods::Statistic>| match s {
+    let show = |s: &Option<crate::vocabulary::evaluation::Statistic>| match s {
         Some(s) => (
             format!(
                 "{:.2} ({} dof, 95 % interval {:.2} to {:.2}, n = {})",

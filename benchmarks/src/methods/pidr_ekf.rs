@@ -1,64 +1,41 @@
-//! Learned methods (PiDR, PiDR-EKF, MoRPI-PINN) behind the command line and the experiments:
-//! loading a trained model directory and running it on one IMU stream.
+//! PiDR-EKF: the PiDR network's outputs fused in the 15-state error-state EKF, its
+//! measurement noise R from the network's errors on its training runs, its filter matched to a
+//! recording's IMU (mechanization, noise densities and turn-on biases: the simulation's, or an
+//! imported dataset's figures). Its row, its run on a split (the PiDR network the split's `pidr`
+//! row uses), its `navigate` and its configuration text; `train` trains its PiDR network
+//! ([`super::networks::train_network`]).
 
-use crate::experiments::data::TrajectoryRecord;
-use crate::experiments::methods::{names, run_model, Evaluation};
-use crate::registry::{Cells, Fit, MethodContext, NavigateInput, Split};
-use anyhow::{bail, Context, Result};
+use super::networks::{model_dir, train_network};
+use crate::vocabulary::evaluation::{
+    reference_index, score, Evaluation, FilterConsistency, Statistic,
+};
+use crate::vocabulary::method::{
+    Cells, Fit, Kind, MethodContext, MethodInfo, NavigateInput, Split,
+};
+use crate::vocabulary::names;
+use crate::vocabulary::record::TrajectoryRecord;
+use anyhow::{Context, Result};
 use nav::{ImuSample, Trajectory};
-use std::path::Path;
+use reports::PALETTE;
+use sim::datasets::Platform;
 
-/// Loads a model directory and checks it holds a network of `kind`.
-fn load_network(model: &Path, kind: pidr::ModelKind) -> Result<pidr::TrainedModel> {
-    let m = pidr::TrainedModel::load_any(model)
-        .with_context(|| format!("loading {}", model.display()))?;
-    if m.kind() != kind {
-        bail!(
-            "{} holds a {} model, not {}",
-            model.display(),
-            m.kind().name(),
-            kind.name()
-        );
-    }
-    Ok(m)
-}
-
-/// The `--model` of a learned method, or the error that says how to get one.
-fn model_dir<'a>(input: &NavigateInput<'a>) -> Result<&'a Path> {
-    input.model.with_context(|| {
-        format!(
-            "--method {} needs --model MODEL_DIR (from `pidr-bench train --method {}`)",
-            input.id,
-            if input.id == crate::registry::names::PIDR_EKF_ID {
-                "pidr"
-            } else {
-                input.id
-            }
-        )
-    })
-}
-
-/// `navigate` with PiDR or MoRPI-PINN: the network of `--model` on the IMU stream (it maps
-/// (t - t0, f, w) to the state and uses no initial state).
-///
-/// # Errors
-/// A missing `--model`, one that does not load or holds the other kind of network.
-pub fn navigate_network(input: &NavigateInput) -> Result<Trajectory> {
-    use nav::Navigator;
-    let kind = match crate::registry::builtin(input.id)?.fit {
-        Fit::Network(k) => k,
-        _ => bail!("{} is not a network", input.id),
-    };
-    if let Some((_, path)) = input.config {
-        bail!(
-            "--method {} takes no --config ({} given): the model directory holds the network and its settings",
-            input.id,
-            path.display()
-        );
-    }
-    let mut m = load_network(model_dir(input)?, kind)?;
-    Ok(m.navigate_checked(input.imu, input.initial)?)
-}
+/// The row of `pidr-ekf`.
+pub const PIDR_EKF: MethodInfo = MethodInfo {
+    id: names::PIDR_EKF_ID,
+    display: names::PIDR_EKF,
+    kind: Kind::Learned,
+    summary: "PiDR outputs fused in the error-state EKF (needs --model of PiDR)",
+    config_section: Some("pidr_ekf"),
+    colour: PALETTE[2],
+    paper_row: Some("PiDR-EKF"),
+    pointwise: false,
+    platforms: &[Platform::Robot, Platform::Auv],
+    fit: Fit::Network(pidr::ModelKind::Pidr),
+    train: Some(train_network),
+    run: run_pidr_ekf_split,
+    navigate: navigate_pidr_ekf,
+    show_config: pidr_ekf_config_text,
+};
 
 /// `navigate` with PiDR-EKF: the PiDR network of `--model` fused in the error-state EKF, the
 /// `--config` a PiDR-EKF configuration; prints the filter's NIS verdict on stderr.
@@ -91,17 +68,6 @@ pub fn navigate_pidr_ekf(input: &NavigateInput) -> Result<Trajectory> {
     Ok(est)
 }
 
-/// `--show-config` of PiDR and MoRPI-PINN: none (the model directory holds the network and
-/// its settings).
-///
-/// # Errors
-/// None.
-pub fn network_config(id: &str) -> Result<String> {
-    Ok(format!(
-        "# {id} takes no --config: the model directory from `pidr-bench train --method {id}` holds the network and its settings\n"
-    ))
-}
-
 /// `--show-config` of PiDR-EKF: every key with its default.
 ///
 /// # Errors
@@ -111,36 +77,6 @@ pub fn pidr_ekf_config_text(id: &str) -> Result<String> {
         "# {id}: every key with its default\n{}",
         toml::to_string(&pidr::PidrEkfSpec::default())?
     ))
-}
-
-/// Registry entry of `pidr`.
-///
-/// # Errors
-/// The training's failure.
-pub fn run_pidr(ctx: &mut dyn MethodContext, split: &Split) -> Cells {
-    network_cells(ctx, split, pidr::ModelKind::Pidr, names::PIDR)
-}
-
-/// Registry entry of `morpi-pinn`.
-///
-/// # Errors
-/// The training's failure.
-pub fn run_morpi_pinn(ctx: &mut dyn MethodContext, split: &Split) -> Cells {
-    network_cells(ctx, split, pidr::ModelKind::MorpiPinn, names::MORPI_PINN)
-}
-
-fn network_cells(
-    ctx: &mut dyn MethodContext,
-    split: &Split,
-    kind: pidr::ModelKind,
-    display: &str,
-) -> Cells {
-    let model = ctx.network(kind, split)?;
-    Ok(split
-        .test
-        .iter()
-        .map(|r| run_model(&model, display, r))
-        .collect())
 }
 
 /// Registry entry of `pidr-ekf`: the PiDR network of the split (the one `pidr` uses), its
@@ -232,7 +168,6 @@ pub fn run_pidr_ekf(
         Ok(n) => n.clone(),
         Err(e) => anyhow::bail!("PiDR-EKF measurement noise for {}: {e:#}", rec.name),
     };
-    use crate::experiments::methods::{reference_index, score, FilterConsistency, Statistic};
     let source = |imu: &[ImuSample]| model.predict(imu);
     let mut filter = pidr::PidrEkf::new(source, cfg, noise)?;
     let index = reference_index(&rec.imu, &rec.truth_at_gt);

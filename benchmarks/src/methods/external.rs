@@ -27,7 +27,8 @@
 //! method, and keeps a failure (non-zero exit, timeout, a missing or malformed output) as a
 //! failed cell whose reason carries the command's last stderr lines.
 
-use crate::experiments::data::TrajectoryRecord;
+use crate::vocabulary::evaluation::{score, Evaluation};
+use crate::vocabulary::record::TrajectoryRecord;
 use anyhow::{bail, Context, Result};
 use serde::Deserialize;
 use std::io::Read;
@@ -326,13 +327,13 @@ impl External {
         test: &[TrajectoryRecord],
         seed: u64,
         mut work: impl FnMut(&str) -> Result<PathBuf>,
-    ) -> Vec<Result<crate::experiments::methods::Evaluation>> {
+    ) -> Vec<Result<Evaluation>> {
         test.iter()
             .map(|rec| {
                 let r = match model {
                     Ok(dir) => work(&rec.name)
                         .and_then(|w| self.navigate(rec, seed, &w, dir))
-                        .and_then(|est| crate::experiments::methods::score(&self.name, rec, &est)),
+                        .and_then(|est| score(&self.name, rec, &est)),
                     Err(e) => Err(anyhow::anyhow!("{e:#}")),
                 };
                 r.with_context(|| format!("external method {}", self.id))

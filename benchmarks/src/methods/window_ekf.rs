@@ -1,18 +1,46 @@
-//! The windowed network fused in the EKF (`pidr-window-ekf`) behind the study and the
-//! command line: its registry entries, the filter parameters of one record, and scoring with
-//! the filter's NEES and NIS.
+//! The windowed network fused in the EKF (`pidr-window-ekf`, `pidr::window`): body velocity
+//! and its variance from 2 s of IMU, fused with the NHC in the error-state EKF. Its row, its run
+//! on a split (the network trained on the split's training records by the command's context;
+//! the filter set up per record as PiDR-EKF's), scoring with the filter's NEES and NIS, its
+//! training for `train` (`window.json`, `window.safetensors`, the loss curve) and its
+//! `navigate`.
 
-use crate::experiments::data::TrajectoryRecord;
-use crate::experiments::learned::pidr_ekf_config;
-use crate::experiments::methods::{
+use super::fit_files::store_dir;
+use super::pidr_ekf::pidr_ekf_config;
+use crate::data::training::training_data;
+use crate::vocabulary::evaluation::{
     reference_index, score, Evaluation, FilterConsistency, Statistic,
 };
-use crate::registry::{names, Cells, MethodContext, NavigateInput, Split};
+use crate::vocabulary::method::{
+    Cells, Fit, Kind, MethodContext, MethodInfo, NavigateInput, Split, TrainRequest,
+};
+use crate::vocabulary::names;
+use crate::vocabulary::record::TrajectoryRecord;
 use anyhow::{Context, Result};
 use baselines::ekf::NonHolonomic;
 use nav::Trajectory;
 use pidr::window::{WindowEkf, WindowModel};
+use reports::PALETTE;
+use sim::datasets::Platform;
 use std::sync::Arc;
+
+/// The row of `pidr-window-ekf`.
+pub const WINDOW_EKF: MethodInfo = MethodInfo {
+    id: names::WINDOW_EKF_ID,
+    display: names::WINDOW_EKF,
+    kind: Kind::Learned,
+    summary: "windowed network (body velocity and its variance from 2 s of IMU) fused in the error-state EKF (needs --model)",
+    config_section: Some("window"),
+    colour: PALETTE[8],
+    paper_row: None,
+    pointwise: false,
+    platforms: &[Platform::Robot, Platform::Auv],
+    fit: Fit::Window,
+    train: Some(train_window),
+    run: run_window_ekf_split,
+    navigate: navigate_window_ekf,
+    show_config: window_config_text,
+};
 
 /// The NHC of the window filter (used when `[window] use_nhc`): the sigmas of the profile's
 /// EKF-NHC.
@@ -109,5 +137,43 @@ pub fn window_config_text(id: &str) -> Result<String> {
     Ok(format!(
         "# {id}: the network's keys of `train --config` and of a profile's [window], with their defaults (`navigate --config` takes the filter's keys of `--show-config pidr-ekf`)\n{}",
         toml::to_string(&pidr::window::WindowSpec::default())?
+    ))
+}
+
+/// `train --method pidr-window-ekf`: the windowed network with the `[window]` keys of
+/// `--config` (default their defaults), seeded by `--seed`; writes the checkpoint and
+/// `loss_curve.csv` (epoch, total, data, physics).
+pub fn train_window(args: &TrainRequest) -> Result<String> {
+    let config = match args.config {
+        Some(p) => pidr::window::WindowSpec::from_toml_str(
+            &std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?,
+        )
+        .with_context(|| format!("config {}", p.display()))?,
+        None => pidr::window::WindowConfig::default(),
+    }
+    .with_seed(args.seed);
+    let data = &training_data(args.dataset, args.train, args.run)?;
+    let mut curve = String::from("epoch,total,data,physics\n");
+    let (model, report) = pidr::window::train_window(&config, data, |e| {
+        curve.push_str(&format!(
+            "{},{},{},{}\n",
+            e.epoch, e.total, e.data, e.physics
+        ));
+    })?;
+    store_dir(args, |staging| {
+        model
+            .save(staging)
+            .with_context(|| format!("saving the model into {}", args.out.display()))?;
+        sim::io::atomic::write_file(&staging.join("loss_curve.csv"), curve.as_bytes())?;
+        Ok(())
+    })?;
+    Ok(format!(
+        "trained {} on {} trajectories ({} labelled windows, {} physics pairs, {} steps); model in {}",
+        args.method,
+        data.len(),
+        report.labelled,
+        report.pairs,
+        report.steps,
+        args.out.display()
     ))
 }

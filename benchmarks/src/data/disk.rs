@@ -12,8 +12,9 @@
 //! on the IMU's epochs and spans the run: nothing changes for it. A recording whose entry gives
 //! IMU figures (`[trajectories.imu_figures]`) has its drift inputs and filters matched to them.
 
-use super::data::{drift_inputs, plane_of_platform, truth_at_epochs, TrajectoryRecord};
+use super::simulated::drift_inputs;
 use crate::dataset_dir::DatasetFile;
+use crate::vocabulary::record::{plane_of_platform, truth_at_epochs, TrajectoryRecord};
 use anyhow::{Context, Result};
 use baselines::metrics::{path_length_denoised, polyline_length};
 use std::path::Path;

@@ -1,0 +1,77 @@
+//! EKF-NHC (`baselines::ekf`): the 15-state error-state EKF with non-holonomic and
+//! zero-velocity updates, matched to a recording's own IMU figures where its dataset gives
+//! them, and scored with its consistency (position NEES against the noise-free truth at every
+//! reference epoch, NIS of its NHC updates). Nothing is fitted; `--config` is a baselines config
+//! (its `[ekf-nhc]` table).
+
+use super::shared::{baseline_config, navigate_baseline};
+use crate::vocabulary::evaluation::{
+    reference_index, score, Evaluation, FilterConsistency, Statistic,
+};
+use crate::vocabulary::method::{Cells, Fit, Kind, MethodContext, MethodInfo, Split};
+use crate::vocabulary::names;
+use crate::vocabulary::record::TrajectoryRecord;
+use anyhow::{Context, Result};
+use baselines::BaselinesConfig;
+use reports::PALETTE;
+use sim::datasets::Platform;
+
+/// The row of `ekf-nhc`.
+pub const EKF_NHC: MethodInfo = MethodInfo {
+    id: "ekf-nhc",
+    display: names::EKF_NHC,
+    kind: Kind::Baseline,
+    summary: "error-state EKF with non-holonomic and zero-velocity updates",
+    config_section: Some("baselines.ekf-nhc"),
+    colour: PALETTE[11],
+    paper_row: None,
+    pointwise: false,
+    platforms: &[Platform::Robot],
+    fit: Fit::Nothing,
+    train: None,
+    run: run_ekf_nhc_split,
+    navigate: navigate_baseline,
+    show_config: baseline_config,
+};
+
+/// Runs EKF-NHC on a record, scores it, and measures its consistency: position NEES against
+/// the noise-free truth at every reference epoch, NIS of its NHC updates.
+///
+/// # Errors
+/// Navigation or evaluation failures, naming the trajectory.
+pub fn run_ekf_nhc(config: &BaselinesConfig, rec: &TrajectoryRecord) -> Result<Evaluation> {
+    // a recording's own IMU figures (an imported log) replace the configured noise and bias
+    let params = match &rec.imu_figures {
+        Some(f) => {
+            let p = config.ekf_nhc();
+            p.with_filter(f.match_filter(p.filter())?)
+        }
+        None => config.ekf_nhc(),
+    };
+    let mut filter = baselines::ekf::EkfNhc::new(params);
+    let index = reference_index(&rec.imu, &rec.truth_at_gt);
+    let mut nees = Vec::new();
+    let est = filter
+        .run_observed(&rec.imu, &rec.initial(), |k, ekf| {
+            if let Some(j) = index[k] {
+                nees.push(ekf.nees_position(&rec.truth_at_gt[j])?);
+            }
+            Ok(())
+        })
+        .with_context(|| format!("{} on {}", names::EKF_NHC, rec.name))?;
+    let mut e = score(names::EKF_NHC, rec, &est)?;
+    e.consistency = Some(FilterConsistency {
+        nees_position: Statistic::of(&nees, 3)?,
+        nis: Statistic::of(filter.nhc_nis(), 2)?,
+    });
+    Ok(e)
+}
+
+/// Registry entry of `ekf-nhc` (with its consistency).
+///
+/// # Errors
+/// None at this level: every record's failure is its cell.
+pub fn run_ekf_nhc_split(ctx: &mut dyn MethodContext, split: &Split) -> Cells {
+    let cfg = *ctx.baselines();
+    Ok(split.test.iter().map(|r| run_ekf_nhc(&cfg, r)).collect())
+}

@@ -1,0 +1,196 @@
+//! The score of one method on one trajectory: the paper's metrics against the noise-free
+//! truth at the GT epochs, thinned series for the figures, and a filter's NEES and NIS. Every
+//! method is scored by [`score`], so none is scored unchecked.
+
+use super::record::TrajectoryRecord;
+use anyhow::{Context, Result};
+use baselines::metrics::{evaluate_at_truth_epochs, TrajectoryMetrics};
+use nav::PoseSample;
+use serde::{Deserialize, Serialize};
+
+/// Most points kept per plotted series (tracks and ATE curves are thinned to this).
+pub const MAX_PLOT_POINTS: usize = 1500;
+
+/// The score of one method on one trajectory, with thinned series for figures.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct Evaluation {
+    /// Method display name.
+    pub method: String,
+    /// Trajectory name.
+    pub trajectory: String,
+    /// PRMSE \[m\].
+    pub prmse_m: f64,
+    /// MATE \[m\].
+    pub mate_m: f64,
+    /// FDE \[m\].
+    pub fde_m: f64,
+    /// TDE = PRMSE / D * 100 [%].
+    pub tde_pct: f64,
+    /// Final drift FDE / D * 100 [%] (`baselines::metrics`); absent in results written before
+    /// it existed.
+    #[serde(default)]
+    pub drift_pct: Option<f64>,
+    /// RTE over windows of `rte_window_s` \[m\] (`baselines::metrics::relative_trajectory_error`);
+    /// absent with fewer than two epochs and in results written before it existed.
+    #[serde(default)]
+    pub rte_m: Option<f64>,
+    /// The RTE window \[s\] (RoNIN's 60 s, `baselines::metrics::RTE_WINDOW_S`).
+    #[serde(default)]
+    pub rte_window_s: Option<f64>,
+    /// D \[m\].
+    pub path_length_m: f64,
+    /// Evaluated epochs.
+    pub epochs: usize,
+    /// (t \[s\], ATE \[m\]), thinned.
+    pub ate: Vec<[f64; 2]>,
+    /// (t \[s\], north, east, down \[m\]) of the estimate, thinned.
+    pub track: Vec<[f64; 4]>,
+    /// For filters: NEES against the truth and NIS of their updates.
+    #[serde(default)]
+    pub consistency: Option<FilterConsistency>,
+}
+
+/// Probability of the consistency intervals.
+pub const CONSISTENCY_PROBABILITY: f64 = 0.95;
+
+/// A NEES or NIS mean with its chi-square interval and verdict (see
+/// `baselines::ekf::ConsistencySummary`).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct Statistic {
+    /// Degrees of freedom of one value.
+    pub dof: usize,
+    /// Number of values.
+    pub count: usize,
+    /// Mean.
+    pub mean: f64,
+    /// Lower end of the 95 % interval of the mean under consistency.
+    pub lo: f64,
+    /// Upper end.
+    pub hi: f64,
+    /// Consistent, over-confident by a factor k, or under-confident by a factor k.
+    pub verdict: String,
+}
+
+impl Statistic {
+    /// From values of `dof` degrees of freedom; `None` without values.
+    ///
+    /// # Errors
+    /// Non-finite values.
+    pub fn of(values: &[f64], dof: usize) -> Result<Option<Self>> {
+        Ok(
+            baselines::ekf::ConsistencySummary::of(values, dof, CONSISTENCY_PROBABILITY)?.map(
+                |s| Self {
+                    dof,
+                    count: s.count,
+                    mean: s.mean,
+                    lo: s.interval.0,
+                    hi: s.interval.1,
+                    verdict: s.verdict(),
+                },
+            ),
+        )
+    }
+}
+
+/// The consistency of one filter run.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct FilterConsistency {
+    /// Position NEES (3 dof) against the noise-free truth at every reference epoch.
+    pub nees_position: Option<Statistic>,
+    /// NIS of the filter's updates (NHC: 2 dof; PiDR-EKF: its measurement dimension).
+    pub nis: Option<Statistic>,
+}
+
+/// For each IMU epoch, the index of the reference epoch at the same time, if any.
+pub fn reference_index(imu: &[nav::ImuSample], reference: &[PoseSample]) -> Vec<Option<usize>> {
+    let mut out = vec![None; imu.len()];
+    for (j, r) in reference.iter().enumerate() {
+        let k = imu.partition_point(|s| s.t < r.t - 1e-9 * r.t.abs().max(1.0));
+        if k < imu.len() && (imu[k].t - r.t).abs() <= 1e-9 * r.t.abs().max(1.0) {
+            out[k] = Some(j);
+        }
+    }
+    out
+}
+
+impl Evaluation {
+    /// From metrics and the estimate.
+    pub fn new(
+        method: &str,
+        trajectory: &str,
+        m: &TrajectoryMetrics,
+        estimate: &[PoseSample],
+    ) -> Self {
+        Self {
+            method: method.into(),
+            trajectory: trajectory.into(),
+            prmse_m: m.prmse,
+            mate_m: m.mate,
+            fde_m: m.fde,
+            tde_pct: m.tde_pct,
+            drift_pct: Some(m.drift_pct),
+            rte_m: m.rte,
+            rte_window_s: Some(m.rte_window_s),
+            path_length_m: m.path_length,
+            epochs: m.series.len(),
+            ate: thin(&m.series).into_iter().map(|(t, e)| [t, e]).collect(),
+            track: track_of(estimate),
+            consistency: None,
+        }
+    }
+}
+
+/// Every `k`-th element so that at most [`MAX_PLOT_POINTS`] remain (the last one is kept).
+pub fn thin<T: Copy>(v: &[T]) -> Vec<T> {
+    if v.len() <= MAX_PLOT_POINTS {
+        return v.to_vec();
+    }
+    let k = v.len().div_ceil(MAX_PLOT_POINTS);
+    let mut out: Vec<T> = v.iter().step_by(k).copied().collect();
+    if !(v.len() - 1).is_multiple_of(k) {
+        out.push(v[v.len() - 1]);
+    }
+    out
+}
+
+/// The thinned (t, n, e, d) track of a trajectory.
+pub fn track_of(poses: &[PoseSample]) -> Vec<[f64; 4]> {
+    thin(poses)
+        .iter()
+        .map(|p| [p.t, p.p_n.x(), p.p_n.y(), p.p_n.z()])
+        .collect()
+}
+
+/// Checks a dense estimate (one pose per IMU epoch of `rec`) for blow-ups
+/// ([`nav::plausibility::check_solution`]) and scores it at every reference epoch: every
+/// method of the study and the sweeps is scored here, so none is scored unchecked.
+///
+/// # Errors
+/// A blown-up estimate (naming the epoch), no overlap or non-finite errors.
+pub fn score(method: &str, rec: &TrajectoryRecord, estimate: &[PoseSample]) -> Result<Evaluation> {
+    nav::plausibility::check_solution(&rec.imu, &rec.initial(), estimate)
+        .with_context(|| format!("{method} on {}", rec.name))?;
+    let m = evaluate_at_truth_epochs(
+        estimate,
+        &rec.truth_at_gt,
+        rec.plane,
+        Some(rec.path_length_m),
+    )
+    .with_context(|| format!("evaluating {method} on {}", rec.name))?;
+    Ok(Evaluation::new(method, &rec.name, &m, estimate))
+}
+
+/// Runs any navigator on a record (blow-up checked) and scores it.
+///
+/// # Errors
+/// Navigation or evaluation failures, naming the method and trajectory.
+pub fn run_navigator(
+    nav: &mut dyn nav::Navigator,
+    display: &str,
+    rec: &TrajectoryRecord,
+) -> Result<Evaluation> {
+    let est = nav
+        .navigate(&rec.imu, &rec.initial())
+        .with_context(|| format!("{display} on {}", rec.name))?;
+    score(display, rec, &est)
+}

@@ -1,0 +1,91 @@
+//! One trajectory ready for the methods: its IMU, its GT, the noise-free truth at the GT
+//! epochs it is scored against, its path length and plane, and its IMU's figures; the error
+//! plane of a platform; the truth at the GT epochs.
+
+use anyhow::Result;
+use baselines::metrics::ErrorPlane;
+use nav::{ImuSample, PoseSample, Trajectory};
+
+/// One trajectory ready for the methods.
+#[derive(Debug, Clone)]
+pub struct TrajectoryRecord {
+    /// Name (R1, T10, ...).
+    pub name: String,
+    /// Scenario it comes from.
+    pub scenario: String,
+    /// IMU name within the scenario.
+    pub imu_name: String,
+    /// Measured IMU rate samples.
+    pub imu: Vec<ImuSample>,
+    /// Sparse noisy GT (body reference point), as a real reference system would give.
+    pub gt: Trajectory,
+    /// Noise-free truth at the GT epochs (evaluation reference).
+    pub truth_at_gt: Trajectory,
+    /// Noise-free truth at every IMU epoch.
+    pub truth: Trajectory,
+    /// Ground-truth path length D in the evaluation plane \[m\] (from the noise-free truth).
+    pub path_length_m: f64,
+    /// Error plane of the dataset (horizontal robot, 3D AUV).
+    pub plane: ErrorPlane,
+    /// Whether the scenario uses the full Earth model.
+    pub full_earth: bool,
+    /// Error magnitudes of the recording IMU, for the closed-form drift reference (and the
+    /// filters' and MoRPI's noise figures).
+    pub drift: baselines::drift::DriftInputs,
+    /// The figures a recording's dataset entry gives its IMU (an imported recording: from
+    /// its static window or the map's preset); every EKF method is matched to them. `None`
+    /// for simulated data, whose filters keep their configured figures.
+    pub imu_figures: Option<crate::dataset_dir::ImuFiguresEntry>,
+}
+
+impl TrajectoryRecord {
+    /// The initial state: the first GT sample (as the paper initialises its INS).
+    pub fn initial(&self) -> PoseSample {
+        self.gt[0]
+    }
+    /// As PiDR training/inference data (IMU stream plus sparse GT).
+    ///
+    /// # Errors
+    /// Data that does not validate (GT not on IMU epochs).
+    pub fn training_data(&self) -> Result<pidr::TrajectoryData> {
+        Ok(pidr::TrajectoryData::new(
+            self.name.clone(),
+            self.imu.clone(),
+            self.gt.clone(),
+        )?)
+    }
+}
+
+/// The error plane the paper uses for a dataset's platform: horizontal for the robot, 3D for
+/// the AUV (a name that is not a built-in dataset is taken as an AUV one).
+pub fn plane_of(dataset: &str) -> ErrorPlane {
+    match sim::datasets::dataset(dataset) {
+        Ok(d) => plane_of_platform(d.platform),
+        Err(_) => ErrorPlane::Spatial,
+    }
+}
+
+/// The error plane of a platform: horizontal for the robot, 3D for the AUV.
+pub fn plane_of_platform(platform: sim::datasets::Platform) -> ErrorPlane {
+    match platform {
+        sim::datasets::Platform::Robot => ErrorPlane::Horizontal,
+        sim::datasets::Platform::Auv => ErrorPlane::Spatial,
+    }
+}
+
+/// The truth samples at the GT epochs (GT epochs are IMU epochs; nearest sample in time).
+pub fn truth_at_epochs(truth: &[PoseSample], gt: &[PoseSample]) -> Trajectory {
+    gt.iter()
+        .map(|g| {
+            let i = truth.partition_point(|s| s.t < g.t);
+            let i = if i >= truth.len() {
+                truth.len() - 1
+            } else if i > 0 && (truth[i].t - g.t).abs() > (truth[i - 1].t - g.t).abs() {
+                i - 1
+            } else {
+                i
+            };
+            truth[i]
+        })
+        .collect()
+}
