@@ -224,6 +224,7 @@ pub fn poses(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::import::kinematics::velocities;
 
     /// A platform that weaves about a mean heading of 40 deg at 1 m/s (yaw = 40 deg + 30 deg
     /// sin(2 t)): the course of its first metres is not its heading at any one epoch, the
