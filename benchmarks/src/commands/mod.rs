@@ -5,6 +5,7 @@ pub mod evaluate;
 pub mod export;
 pub mod import;
 pub mod navigate;
+pub mod report;
 pub mod reproduce;
 pub mod simulate;
 pub mod sweep_cmd;
@@ -25,7 +26,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Navigate(a) => navigate::run(a),
         Command::Evaluate(a) => evaluate::run(a),
         Command::Reproduce(a) => reproduce::run(a),
-        Command::Report(a) => reproduce::report(a),
+        Command::Report(a) => report::run(a),
         Command::Sweep(a) => sweep_cmd::run(a),
         Command::Train(a) => train::run(a),
         Command::Merge(a) => sweep_cmd::merge(a),

@@ -13,6 +13,7 @@
 //! | [`derive`](mod@derive) | GT velocity and attitude where the reference has positions only |
 //! | [`kinematics`] | an angle wrapped, the yaw rate about the vertical, velocities by differencing (shared by `align` and `derive`) |
 //! | [`figures`] | the IMU figures the filters use (static window over preset) |
+//! | [`dataset`] | the imported recordings written as a dataset folder, its splits (leave one out), the line printed per recording |
 //!
 //! Order of work for one recording: the IMU log is read, its zero, bad and time-glitch packets
 //! dropped and counted and its gaps checked; it is converted (time to seconds from its first
@@ -26,6 +27,7 @@
 //! count goes into [`crate::dataset_dir::ImportFacts`].
 
 pub mod align;
+pub mod dataset;
 pub mod derive;
 pub mod figures;
 pub mod fixes;
