@@ -3,7 +3,7 @@
 //! a second `reproduce` with the same profile and seed reuses every stored part.
 
 use benchmarks::cli::{Part, ReportArgs, ReproduceArgs};
-use benchmarks::commands::reproduce;
+use benchmarks::commands::{report, reproduce};
 use std::fs;
 use std::path::Path;
 
@@ -180,7 +180,7 @@ fn reproduce_on_a_reduced_profile_writes_every_table_figure_and_the_html() {
 
     // re-render from stored results without recomputing
     let again = dir.path().join("again");
-    reproduce::report(ReportArgs {
+    report::run(ReportArgs {
         results: out.clone(),
         out: again.clone(),
         force: false,
