@@ -104,7 +104,7 @@ fn a_sweep_renders_as_a_report_that_renders_again() {
         out,
         force: false,
     };
-    benchmarks::commands::reproduce::report(report_args(sw.clone(), report.clone())).unwrap();
+    benchmarks::commands::report::run(report_args(sw.clone(), report.clone())).unwrap();
     let md = fs::read_to_string(report.join("report.md")).unwrap();
     for needed in [
         "prmse_m",
@@ -118,7 +118,7 @@ fn a_sweep_renders_as_a_report_that_renders_again() {
     assert!(report.join("figures/prmse_m-vs-current_mps.svg").is_file());
     assert!(report.join("results/sweep.json").is_file());
     let again = dir.path().join("again");
-    benchmarks::commands::reproduce::report(report_args(report.clone(), again.clone())).unwrap();
+    benchmarks::commands::report::run(report_args(report.clone(), again.clone())).unwrap();
     assert_eq!(
         fs::read(report.join("summary.csv")).unwrap(),
         fs::read(again.join("summary.csv")).unwrap()
