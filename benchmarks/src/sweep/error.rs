@@ -93,6 +93,15 @@ pub enum Error {
         /// What to do instead.
         hint: String,
     },
+    /// The merged directory could not be claimed or committed (`crate::output`: a folder that
+    /// another command wrote, a file it did not write, I/O).
+    #[error("{}: {reason}", path.display())]
+    Output {
+        /// The output directory.
+        path: PathBuf,
+        /// What `crate::output` reported.
+        reason: String,
+    },
     /// A directory that should hold a sweep has no readable manifest.
     #[error("{} is not a sweep directory: {reason}", path.display())]
     NotASweepDir {

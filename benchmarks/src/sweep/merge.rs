@@ -1,4 +1,7 @@
-//! Merging shard directories into one complete sweep directory.
+//! Merging shard directories into one complete sweep directory, claimed and committed through
+//! `crate::output` like every command's output: the merged files are written into the claimed
+//! directory's staging folder and moved into place by the commit, behind a manifest
+//! (`manifest.json`, beside the sweep's own `sweep.json`) that lists them.
 
 use std::collections::BTreeMap;
 use std::fs;
@@ -7,7 +10,8 @@ use std::path::{Path, PathBuf};
 use super::error::{Error, Result};
 use super::plan::Shard;
 use super::results::{missing_runs, SweepResults};
-use super::store::{self, Manifest, FAILED_DIR, RUNS_DIR};
+use super::store::{self, Manifest, RUNS_DIR};
+use crate::output::{OutputDir, Reuse};
 
 /// What [`merge`] did.
 #[derive(Debug, Clone, PartialEq)]
@@ -95,37 +99,46 @@ pub fn merge<P: AsRef<Path>>(shard_dirs: &[P], out_dir: &Path) -> Result<MergeOu
         });
     }
 
-    // Everything goes into a hidden staging folder beside `out_dir`, renamed into place at
-    // the end, so an interrupted merge leaves no half-merged directory.
-    let staging = staging_dir(out_dir)?;
-    if staging.exists() {
-        fs::remove_dir_all(&staging).map_err(|e| Error::io(&staging, e))?;
-    }
-    store::create_dir(&staging)?;
+    // Everything goes into the claimed directory's staging folder, moved into place by the
+    // commit, so an interrupted merge leaves no half-merged directory.
+    let inputs: Vec<&Path> = shard_dirs.iter().map(AsRef::as_ref).collect();
+    let out = OutputDir::claim(out_dir, "merge", Reuse::Replace { force: false }, &inputs)
+        .map_err(|e| output_error(out_dir, &e))?;
+    let staging = out
+        .staging()
+        .map_err(|e| output_error(out_dir, &e))?
+        .to_path_buf();
     let mut merged = reference.clone();
     merged.shard = None;
     merged.write(&staging)?;
     store::create_dir(&staging.join(RUNS_DIR))?;
-    store::create_dir(&staging.join(FAILED_DIR))?;
+    // (no `failed/`: a merged sweep has no failed run; `--resume` creates it when needed)
     let mut runs = Vec::with_capacity(found.len());
     for (_, (_, run)) in found {
         let bytes = fs::read(&run.path).map_err(|e| Error::io(&run.path, e))?;
         store::atomic_write(&store::run_path(&staging, &run.record.point.key), &bytes)?;
         runs.push(run.record);
     }
-    let results = SweepResults::new(spec, reference.sweep_hash, runs);
+    let results = SweepResults::new(spec, reference.sweep_hash.clone(), runs);
     results.write_csvs(&staging)?;
-    if out_dir.exists() {
-        // Blank (checked above): at most temporary files and empty folders.
-        fs::remove_dir_all(out_dir).map_err(|e| Error::io(out_dir, e))?;
-    }
-    fs::rename(&staging, out_dir).map_err(|e| Error::io(out_dir, e))?;
-    store::sync_dir(&parent_of(out_dir))?;
+    let mut details = serde_json::Map::new();
+    details.insert("sweep_hash".into(), reference.sweep_hash.into());
+    details.insert("shards".into(), shard_dirs.len().into());
+    out.commit(details).map_err(|e| output_error(out_dir, &e))?;
     Ok(MergeOutcome {
         shards: shard_dirs.len(),
         runs: plan.len(),
         results,
     })
+}
+
+/// A failure of `crate::output` (claiming or committing the merged directory) as the engine's
+/// error, naming the directory.
+fn output_error(out_dir: &Path, e: &anyhow::Error) -> Error {
+    Error::Output {
+        path: out_dir.to_path_buf(),
+        reason: format!("{e:#}"),
+    }
 }
 
 /// The shard count `N` if every manifest records a shard of the same `N`.
@@ -137,26 +150,4 @@ fn common_shard_count(manifests: &[Manifest]) -> Option<usize> {
     let counts = counts?;
     let first = *counts.first()?;
     counts.iter().all(|&n| n == first).then_some(first)
-}
-
-/// The directory that holds `dir` (`.` for a bare relative name).
-fn parent_of(dir: &Path) -> PathBuf {
-    match dir.parent() {
-        Some(parent) if !parent.as_os_str().is_empty() => parent.to_path_buf(),
-        _ => PathBuf::from("."),
-    }
-}
-
-/// `<parent>/.<name>.merge-<pid>.tmp`, the staging folder of a merge into `out_dir`.
-fn staging_dir(out_dir: &Path) -> Result<PathBuf> {
-    let name = out_dir.file_name().ok_or_else(|| Error::InvalidOption {
-        field: "out".into(),
-        value: out_dir.display().to_string(),
-        allowed: "a directory path that ends in a name (not `/`, `.` or `..`)".into(),
-    })?;
-    Ok(parent_of(out_dir).join(format!(
-        ".{}.merge-{}.tmp",
-        name.to_string_lossy(),
-        std::process::id()
-    )))
 }

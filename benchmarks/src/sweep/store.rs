@@ -59,11 +59,6 @@ fn from_sim(e: sim::Error, path: &Path) -> Error {
     }
 }
 
-/// Flushes a directory's entries to disk ([`sim::io::atomic::sync_dir`]).
-pub(crate) fn sync_dir(dir: &Path) -> Result<()> {
-    sim::io::atomic::sync_dir(dir).map_err(|e| from_sim(e, dir))
-}
-
 /// Whether `dir` holds no sweep data: it is missing, empty, or holds nothing but temporary
 /// files and empty `runs/` and `failed/` folders (a fresh start killed before its manifest
 /// was in place).
