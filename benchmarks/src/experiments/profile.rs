@@ -70,9 +70,9 @@ pub struct DatasetsSpec {
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Datasets {
     /// Robot dataset.
-    pub robot: String,
+    pub(crate) robot: String,
     /// AUV dataset.
-    pub auv: String,
+    pub(crate) auv: String,
 }
 
 impl DatasetsSpec {
@@ -111,34 +111,34 @@ impl DatasetsSpec {
 #[derive(Debug, Clone)]
 pub struct Profile {
     /// Profile name.
-    pub name: String,
+    pub(crate) name: String,
     /// Description.
-    pub description: String,
+    pub(crate) description: String,
     /// PiDR training configuration.
-    pub pidr: pidr::PidrConfig,
+    pub(crate) pidr: pidr::PidrConfig,
     /// MoRPI-PINN training configuration.
-    pub morpi_pinn: pidr::PidrConfig,
+    pub(crate) morpi_pinn: pidr::PidrConfig,
     /// Baselines configuration.
-    pub baselines: baselines::BaselinesConfig,
+    pub(crate) baselines: baselines::BaselinesConfig,
     /// PiDR-EKF configuration (the filter's mechanization and IMU noise are set per
     /// recording, see `methods::pidr_ekf::pidr_ekf_config`).
-    pub pidr_ekf: pidr::PidrEkfConfig,
+    pub(crate) pidr_ekf: pidr::PidrEkfConfig,
     /// The windowed network's configuration (seeded by the study).
-    pub window: pidr::window::WindowConfig,
+    pub(crate) window: pidr::window::WindowConfig,
     /// The PiDR section as written (the ablation variants start from it).
     pidr_spec: pidr::PidrSpec,
     /// The dataset variant of each platform.
-    pub datasets: Datasets,
+    pub(crate) datasets: Datasets,
     /// Outside methods, scored beside the built-in ones in every group.
-    pub externals: Vec<crate::methods::external::External>,
+    pub(crate) externals: Vec<crate::methods::external::External>,
     /// The built-in and outside methods.
-    pub registry: crate::registry::Registry,
+    pub(crate) registry: crate::registry::Registry,
     /// The ids of the robot tables' methods, floors first, in registry order.
-    pub robot_methods: Vec<String>,
+    pub(crate) robot_methods: Vec<String>,
     /// The ids of the AUV tables' methods.
-    pub auv_methods: Vec<String>,
+    pub(crate) auv_methods: Vec<String>,
     /// The profile file's text (hashed into the manifest).
-    pub text: String,
+    pub(crate) text: String,
 }
 
 impl Profile {

@@ -77,9 +77,9 @@ pub struct ExternalSpec {
 #[derive(Debug, Clone, PartialEq)]
 pub struct External {
     /// Method id.
-    pub id: String,
+    pub(crate) id: String,
     /// Display name.
-    pub name: String,
+    pub(crate) name: String,
     navigate: Vec<String>,
     train: Option<Vec<String>>,
     timeout: Duration,

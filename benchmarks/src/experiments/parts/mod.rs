@@ -6,11 +6,11 @@
 //! | module | part |
 //! |---|---|
 //! | [`main`] | `rosbot` and `auv`: the paper's two main tables |
-//! | [`crossval`] | `crossval`: AUV Sets 1-3 |
-//! | [`ablation`] | `ablation`: PiDR's loss variants |
-//! | [`protocols`] | `protocols`: paper protocol, unseen paths, dataset variants, exposure |
+//! | [`crossval`](mod@crossval) | `crossval`: AUV Sets 1-3 |
+//! | [`ablation`](mod@ablation) | `ablation`: PiDR's loss variants |
+//! | [`protocols`](mod@protocols) | `protocols`: paper protocol, unseen paths, dataset variants, exposure |
 //! | [`benchmark`](mod@benchmark) | `benchmark`: a dataset folder |
-//! | [`common`] | what they share: the study's method context, a split's methods, the floors |
+//! | `common` | what they share: the study's method context, a split's methods, the floors |
 
 pub mod ablation;
 pub mod benchmark;
