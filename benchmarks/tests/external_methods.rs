@@ -77,7 +77,7 @@ fn outside_methods_run_in_the_study_and_failures_become_failed_cells() {
         assert!(c.parse::<f64>().is_ok(), "cell '{c}' in {row}");
     }
     // every registry method has its row (the robot table runs all of them, ins-3d included)
-    for m in &benchmarks::registry::BUILTIN {
+    for m in benchmarks::registry::BUILTIN {
         assert!(
             md.lines()
                 .any(|l| l.starts_with(&format!("| {}", m.display))),

@@ -20,7 +20,7 @@ fn every_registry_id_navigates_from_the_command_line() {
     let imu = format!("{}/imu-dot.csv", p("test"));
     let gt = format!("{}/gt.csv", p("test"));
     let truth = format!("{}/truth.csv", p("test"));
-    for m in &BUILTIN {
+    for m in BUILTIN {
         let model = p(&format!("model-{}", m.id));
         let mut args = vec![
             "navigate".to_string(),
@@ -122,7 +122,7 @@ fn help_lists_every_id_with_its_kind_and_sweeps_accept_every_id() {
         .output()
         .unwrap();
     let help = String::from_utf8(out.stdout).unwrap();
-    for m in &BUILTIN {
+    for m in BUILTIN {
         assert!(
             help.contains(&format!("{}: {}", m.kind.label(), m.summary)),
             "navigate --help lacks {}:\n{help}",
@@ -150,7 +150,7 @@ fn the_readme_lists_every_registry_method() {
     )
     .unwrap();
     let rows: Vec<&str> = readme.lines().filter(|l| l.starts_with("| `")).collect();
-    for m in &BUILTIN {
+    for m in BUILTIN {
         let row = format!("| `{}` | {} | {} |", m.id, m.display, m.kind.label());
         assert!(
             rows.iter().any(|r| r.starts_with(&row)),

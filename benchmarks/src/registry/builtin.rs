@@ -10,7 +10,7 @@ use reports::{Rgb, PALETTE};
 pub(super) const REFERENCE_COLOUR: Rgb = PALETTE[7];
 
 /// Every built-in method.
-pub const BUILTIN: [MethodInfo; 12] = [
+pub const BUILTIN: &[MethodInfo] = &[
     floors::STAY_AT_START,
     floors::TRAIN_MEAN,
     floors::MOTION_PRIOR,

@@ -290,7 +290,7 @@ mod tests {
 
     #[test]
     fn a_method_trains_exactly_when_it_has_a_fit_and_the_floors_agree() {
-        for m in &BUILTIN {
+        for m in BUILTIN {
             assert_eq!(m.train.is_some(), m.fit != Fit::Nothing, "{}", m.id);
         }
         assert_eq!(floor_names(), crate::methods::floors::FLOORS);
