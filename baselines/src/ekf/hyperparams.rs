@@ -579,6 +579,7 @@ pub struct EkfNhcParams {
     filter: FilterParams,
     nhc: NhcParams,
     zupt: Option<ZuptParams>,
+    nhc_lever_arm_m: f64,
 }
 
 impl EkfNhcParams {
@@ -599,6 +600,24 @@ impl EkfNhcParams {
     pub fn with_filter(mut self, filter: FilterParams) -> Self {
         self.filter = filter;
         self
+    }
+    /// The distance L \[m\] the IMU sits ahead of the point whose lateral and vertical
+    /// velocity the NHC holds at zero (the rear axle of a car): the NHC then holds
+    /// v^b_y - L w_z and v^b_z + L w_y at zero (`measurement::NonHolonomicAt`). 0 (the
+    /// default): the NHC at the IMU.
+    pub fn nhc_lever_arm_m(&self) -> f64 {
+        self.nhc_lever_arm_m
+    }
+    /// These parameters with the NHC's lever arm `lever_arm_m` and lateral sigma
+    /// `lateral_sigma` [m/s] (fitted on training runs, say); the rest stays.
+    ///
+    /// # Errors
+    /// A non-finite lever arm or a sigma that is not finite and > 0.
+    pub fn with_nhc_fit(mut self, lever_arm_m: f64, lateral_sigma: f64) -> Result<Self> {
+        self.nhc_lever_arm_m = validate::finite("ekf-nhc.nhc.lever_arm_m", lever_arm_m)?;
+        self.nhc.lateral_sigma =
+            validate::positive("ekf-nhc.nhc.lateral_sigma_mps", lateral_sigma)?;
+        Ok(self)
     }
 }
 
@@ -685,6 +704,7 @@ impl EkfNhcSpec {
             filter: self.filter.validate("ekf-nhc.filter")?,
             nhc,
             zupt: z.enabled.then_some(zupt),
+            nhc_lever_arm_m: 0.0,
         })
     }
 }

@@ -6,6 +6,8 @@
 //! |---|---|---|---|
 //! | [`NonHolonomic`] | 2 | body lateral and vertical velocity = 0 | VEL: rows 2, 3 of C_n^b; ATT: rows 2, 3 of C_n^b [v^n x] |
 //! | [`BodyVelocity`] | 3 | body-frame velocity v^b (a learned or sensed velocity) | VEL: C_n^b; ATT: C_n^b [v^n x] |
+//! | [`NonHolonomicAt`] | 2 | the NHC at a point L behind the IMU: v^b_y - L w_z = 0, v^b_z + L w_y = 0 | as [`NonHolonomic`] (w is the measured rate) |
+//! | [`ForwardSpeed`] | 1 | body forward velocity v^b_x (a learned speed beside the NHC) | VEL: row 1 of C_n^b; ATT: row 1 of C_n^b [v^n x] |
 //! | [`ZeroVelocity`] | 3 | v^n = 0 | VEL: I |
 //! | [`PositionMeasurement`] | 3 | p^n | POS: I |
 //! | [`PvaMeasurement`] | 9 | p^n, v^n, Euler angles | POS: I, VEL: I, ATT: attitude map (default [`super::h_eta`]) |
@@ -100,6 +102,65 @@ impl MeasurementModel<3> for BodyVelocity {
             innovation: c_n_b * v - self.v_b,
             h,
             r: self.r,
+        }
+    }
+}
+
+/// The non-holonomic constraint at a point L \[m\] behind the IMU along body x (the rear
+/// axle of a car whose IMU sits ahead of it): there v^b + w x (-L, 0, 0) has no lateral or
+/// vertical component, so the IMU's own lateral velocity is L w_z and its vertical one -L w_y.
+/// The rate w is the measured one (its error enters through the gyro bias, second order here).
+/// L = 0 is [`NonHolonomic`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NonHolonomicAt {
+    /// The NHC's sigmas.
+    pub nhc: NonHolonomic,
+    /// L \[m\]: how far the IMU sits ahead of the constrained point.
+    pub lever_arm_m: f64,
+    /// The body rate at the epoch [rad/s].
+    pub w_b: [f64; 3],
+}
+
+impl MeasurementModel<2> for NonHolonomicAt {
+    fn name(&self) -> &'static str {
+        "nhc-at"
+    }
+
+    fn linearize(&self, nominal: &Nominal) -> Measurement<2> {
+        let mut m = self.nhc.linearize(nominal);
+        m.innovation[0] -= self.lever_arm_m * self.w_b[2];
+        m.innovation[1] += self.lever_arm_m * self.w_b[1];
+        m
+    }
+}
+
+/// The body-frame forward velocity v^b_x alone: a speed measurement (a learned speed) for a
+/// filter whose NHC already holds the lateral and vertical components. Row 1 of
+/// [`BodyVelocity`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ForwardSpeed {
+    /// Measured forward velocity [m/s].
+    pub v_x: f64,
+    /// Its variance [m^2/s^2].
+    pub variance: f64,
+}
+
+impl MeasurementModel<1> for ForwardSpeed {
+    fn name(&self) -> &'static str {
+        "forward-speed"
+    }
+
+    fn linearize(&self, nominal: &Nominal) -> Measurement<1> {
+        let c_n_b = nominal.c_b_n().matrix().transpose();
+        let v = nominal.v_n().vector();
+        let att = c_n_b * v.cross_matrix();
+        let mut h = SMatrix::<f64, 1, N>::zeros();
+        h.fixed_view_mut::<1, 3>(0, VEL).copy_from(&c_n_b.row(0));
+        h.fixed_view_mut::<1, 3>(0, ATT).copy_from(&att.row(0));
+        Measurement {
+            innovation: SVector::<f64, 1>::new(c_n_b.row(0).dot(&v.transpose()) - self.v_x),
+            h,
+            r: SMatrix::<f64, 1, 1>::new(self.variance),
         }
     }
 }
@@ -272,6 +333,44 @@ mod tests {
             assert_eq!(nhc.innovation[row], zero.innovation[axis]);
             assert_eq!(nhc.h.row(row), zero.h.row(axis));
         }
+    }
+
+    #[test]
+    fn forward_speed_jacobian_matches_finite_differences_and_is_the_first_body_row() {
+        let m = ForwardSpeed {
+            v_x: 0.9,
+            variance: 0.04,
+        };
+        check_jacobian(&m);
+        let full = BodyVelocity {
+            v_b: Vector3::new(0.9, 0.0, 0.0),
+            r: Matrix3::identity(),
+        }
+        .linearize(&nominal());
+        let one = m.linearize(&nominal());
+        assert!((one.innovation[0] - full.innovation[0]).abs() < 1e-15);
+        assert_eq!(one.h.row(0), full.h.row(0));
+        assert_eq!(one.r[(0, 0)], 0.04);
+    }
+
+    #[test]
+    fn the_nhc_at_a_lever_arm_shifts_the_innovation_by_the_rotation_velocity() {
+        let nhc = NonHolonomic {
+            lateral_sigma: 0.1,
+            vertical_sigma: 0.1,
+        };
+        let at = NonHolonomicAt {
+            nhc,
+            lever_arm_m: 0.3,
+            w_b: [0.0, 0.2, 0.5],
+        };
+        check_jacobian(&at);
+        let (a, b) = (at.linearize(&nominal()), nhc.linearize(&nominal()));
+        assert!((a.innovation[0] - (b.innovation[0] - 0.15)).abs() < 1e-15);
+        assert!((a.innovation[1] - (b.innovation[1] + 0.06)).abs() < 1e-15);
+        // a body turning at w_z with its rear axle still: the IMU L ahead moves sideways at
+        // L w_z, which the constraint at the axle accepts (zero innovation)
+        assert_eq!(a.h, b.h);
     }
 
     #[test]

@@ -70,8 +70,8 @@ pub use hyperparams::{
     NhcParams, NhcSpec, NoiseSpec, ZuptParams, ZuptSpec,
 };
 pub use measurement::{
-    BodyVelocity, Measurement, MeasurementModel, NonHolonomic, PositionMeasurement, PvaMeasurement,
-    ZeroVelocity,
+    BodyVelocity, ForwardSpeed, Measurement, MeasurementModel, NonHolonomic, NonHolonomicAt,
+    PositionMeasurement, PvaMeasurement, ZeroVelocity,
 };
 pub use navigator::{EkfNhc, EkfRunStats};
 pub use state::{ErrorMatrix, ErrorVector, Nominal, ATT, BA, BG, N, POS, VEL};

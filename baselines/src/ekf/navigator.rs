@@ -11,7 +11,7 @@
 
 use super::filter::ErrorStateEkf;
 use super::hyperparams::EkfNhcParams;
-use super::measurement::{NonHolonomic, ZeroVelocity};
+use super::measurement::{NonHolonomic, NonHolonomicAt, ZeroVelocity};
 use super::stops::StopDetector;
 use crate::error::Result;
 use crate::morpi::sample_rate;
@@ -76,6 +76,22 @@ impl EkfNhc {
         &mut self,
         imu: &[ImuSample],
         initial: &PoseSample,
+        observe: impl FnMut(usize, &ErrorStateEkf) -> Result<()>,
+    ) -> Result<Trajectory> {
+        self.run_aided(imu, initial, |_, _| Ok(()), observe)
+    }
+
+    /// [`EkfNhc::run_observed`] with more updates: `aid(k, &mut filter)` runs at every epoch
+    /// `k >= 1` after the epoch's ZUPT or NHC update and before `observe`, and may apply any
+    /// measurement (a learned speed, say); the ZUPT and NHC stay as configured.
+    ///
+    /// # Errors
+    /// As [`EkfNhc::run_observed`], and errors of `aid`.
+    pub fn run_aided(
+        &mut self,
+        imu: &[ImuSample],
+        initial: &PoseSample,
+        mut aid: impl FnMut(usize, &mut ErrorStateEkf) -> Result<()>,
         mut observe: impl FnMut(usize, &ErrorStateEkf) -> Result<()>,
     ) -> Result<Trajectory> {
         nav::navigator::validate_imu(imu)?;
@@ -121,10 +137,22 @@ impl EkfNhc {
                 }
             }
             if !zupt_applied && k % nhc_every == 0 {
-                let outcome = ekf.update(&nhc, None)?;
+                let lever = self.params.nhc_lever_arm_m();
+                let outcome = if lever == 0.0 {
+                    ekf.update(&nhc, None)?
+                } else {
+                    let w = imu[k].w_b;
+                    let at = NonHolonomicAt {
+                        nhc,
+                        lever_arm_m: lever,
+                        w_b: [w.x(), w.y(), w.z()],
+                    };
+                    ekf.update(&at, None)?
+                };
                 self.nhc_nis.push(outcome.nis);
                 self.stats.nhc_updates += 1;
             }
+            aid(k, &mut ekf)?;
             out.push(ekf.pose());
             observe(k, &ekf)?;
         }

@@ -34,21 +34,29 @@ pub const EKF_NHC: MethodInfo = MethodInfo {
     show_config: baseline_config,
 };
 
+/// The EKF-NHC parameters for a record: the config's, with a recording's own IMU figures (an
+/// imported log's `[trajectories.imu_figures]`) replacing the configured noise and bias.
+///
+/// # Errors
+/// Figures the filter cannot take (named).
+pub fn ekf_nhc_params(
+    config: &BaselinesConfig,
+    rec: &TrajectoryRecord,
+) -> Result<baselines::ekf::EkfNhcParams> {
+    let p = config.ekf_nhc();
+    Ok(match &rec.imu_figures {
+        Some(f) => p.with_filter(f.match_filter(p.filter())?),
+        None => p,
+    })
+}
+
 /// Runs EKF-NHC on a record, scores it, and measures its consistency: position NEES against
 /// the noise-free truth at every reference epoch, NIS of its NHC updates.
 ///
 /// # Errors
 /// Navigation or evaluation failures, naming the trajectory.
 pub fn run_ekf_nhc(config: &BaselinesConfig, rec: &TrajectoryRecord) -> Result<Evaluation> {
-    // a recording's own IMU figures (an imported log) replace the configured noise and bias
-    let params = match &rec.imu_figures {
-        Some(f) => {
-            let p = config.ekf_nhc();
-            p.with_filter(f.match_filter(p.filter())?)
-        }
-        None => config.ekf_nhc(),
-    };
-    let mut filter = baselines::ekf::EkfNhc::new(params);
+    let mut filter = baselines::ekf::EkfNhc::new(ekf_nhc_params(config, rec)?);
     let index = reference_index(&rec.imu, &rec.truth_at_gt);
     let mut nees = Vec::new();
     let est = filter

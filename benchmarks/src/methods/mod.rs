@@ -14,6 +14,7 @@
 //! | [`networks`] | `morpi-pinn`, `pidr` (a checkpoint) |
 //! | [`pidr_ekf`] | `pidr-ekf` (PiDR's checkpoint and its measurement noise) |
 //! | [`window_ekf`] | `pidr-window-ekf` (`window.json`, `window.safetensors`) |
+//! | [`window_nhc`] | `pidr-window-nhc` (the same network, in EKF-NHC as a forward speed) |
 //! | [`external`] | a profile's outside methods, run as commands (`[[external]]`) |
 //! | [`shared`] | `navigate`'s `--model` and baselines `--config`, a baseline without a fit, the `--show-config` texts |
 //! | [`fit_files`] | a fit's JSON read back, a model directory claimed, filled and committed |
@@ -31,3 +32,4 @@ pub mod networks;
 pub mod pidr_ekf;
 pub mod shared;
 pub mod window_ekf;
+pub mod window_nhc;

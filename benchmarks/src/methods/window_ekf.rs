@@ -144,6 +144,18 @@ pub fn window_config_text(id: &str) -> Result<String> {
 /// `--config` (default their defaults), seeded by `--seed`; writes the checkpoint and
 /// `loss_curve.csv` (epoch, total, data, physics).
 pub fn train_window(args: &TrainRequest) -> Result<String> {
+    train_window_with(args, |_, _| Ok(()))
+}
+
+/// [`train_window`], with `extra` writing more files from the training data into the model's
+/// staging folder (a fit of a filter that uses the network).
+///
+/// # Errors
+/// As [`train_window`], and `extra`'s.
+pub fn train_window_with(
+    args: &TrainRequest,
+    extra: impl FnOnce(&[pidr::TrajectoryData], &std::path::Path) -> Result<()>,
+) -> Result<String> {
     let config = match args.config {
         Some(p) => pidr::window::WindowSpec::from_toml_str(
             &std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?,
@@ -165,7 +177,7 @@ pub fn train_window(args: &TrainRequest) -> Result<String> {
             .save(staging)
             .with_context(|| format!("saving the model into {}", args.out.display()))?;
         sim::io::atomic::write_file(&staging.join("loss_curve.csv"), curve.as_bytes())?;
-        Ok(())
+        extra(data, staging)
     })?;
     Ok(format!(
         "trained {} on {} trajectories ({} labelled windows, {} physics pairs, {} steps); model in {}",

@@ -2,7 +2,7 @@
 //! them), then the baselines, then the learned methods. Each row is defined beside its
 //! method, in `crate::methods`.
 
-use crate::methods::{ekf_nhc, floors, ins, morpi, networks, pidr_ekf, window_ekf};
+use crate::methods::{ekf_nhc, floors, ins, morpi, networks, pidr_ekf, window_ekf, window_nhc};
 use crate::vocabulary::method::MethodInfo;
 use reports::{Rgb, PALETTE};
 
@@ -23,4 +23,5 @@ pub const BUILTIN: &[MethodInfo] = &[
     networks::PIDR,
     pidr_ekf::PIDR_EKF,
     window_ekf::WINDOW_EKF,
+    window_nhc::WINDOW_NHC,
 ];

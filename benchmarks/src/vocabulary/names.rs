@@ -22,6 +22,10 @@ pub const PIDR_EKF_ID: &str = "pidr-ekf";
 pub const WINDOW_EKF: &str = "PiDR-window-EKF";
 /// Id of the windowed network fused in the EKF.
 pub const WINDOW_EKF_ID: &str = "pidr-window-ekf";
+/// EKF-NHC with the windowed network's forward speed.
+pub const WINDOW_NHC: &str = "PiDR-window-NHC";
+/// Id of EKF-NHC with the windowed network's forward speed.
+pub const WINDOW_NHC_ID: &str = "pidr-window-nhc";
 /// Closed-form physical reference (a curve in the ATE figures, not a method).
 pub const INS_REFERENCE: &str = "unaided-INS reference";
 /// Floor: the first GT pose held.

@@ -59,23 +59,7 @@ impl WindowEkf {
     /// The IMU samples the filter updates at: one per `update_interval_s` from the first
     /// full window on.
     pub fn update_epochs(&self, imu: &[ImuSample]) -> Vec<usize> {
-        let first = self.model.layout().first_end();
-        let interval = self.model.config().update_interval_s();
-        let mut out = Vec::new();
-        let Some(start) = imu.get(first) else {
-            return out;
-        };
-        let mut next = start.t;
-        for (k, s) in imu.iter().enumerate().skip(first) {
-            if s.t >= next - crate::data::GT_EPOCH_TOLERANCE_S {
-                out.push(k);
-                next += interval;
-                if next <= s.t {
-                    next = s.t + interval;
-                }
-            }
-        }
-        out
+        update_epochs(&self.model, imu)
     }
 
     /// Runs the filter from `initial` (at `imu[0].t`), calling `observe(k, &filter)` after
@@ -136,4 +120,26 @@ impl Navigator for WindowEkf {
         self.run_observed(imu, initial, |_, _| Ok(()))
             .map_err(|e| e.into_nav(NAME))
     }
+}
+
+/// The IMU samples a filter of `model` updates at: one per `update_interval_s` from the first
+/// full window on.
+pub(crate) fn update_epochs(model: &WindowModel, imu: &[ImuSample]) -> Vec<usize> {
+    let first = model.layout().first_end();
+    let interval = model.config().update_interval_s();
+    let mut out = Vec::new();
+    let Some(start) = imu.get(first) else {
+        return out;
+    };
+    let mut next = start.t;
+    for (k, s) in imu.iter().enumerate().skip(first) {
+        if s.t >= next - crate::data::GT_EPOCH_TOLERANCE_S {
+            out.push(k);
+            next += interval;
+            if next <= s.t {
+                next = s.t + interval;
+            }
+        }
+    }
+    out
 }

@@ -17,6 +17,7 @@
 //! | `adamw` | AdamW and the gradient clip on the host (candle-nn's arithmetic) |
 //! | [`model`] | [`WindowModel`]: inference at chosen epochs, checkpoints |
 //! | [`filter`] | [`WindowEkf`]: the error-state EKF with the network's body velocity as a measurement |
+//! | [`nhc_filter`] | [`WindowNhc`]: EKF-NHC (ZUPT, NHC) with the network's forward speed as one more measurement |
 //!
 //! # Output and losses
 //!
@@ -46,6 +47,7 @@ pub mod examples;
 pub mod features;
 pub mod filter;
 pub mod model;
+pub mod nhc_filter;
 mod step;
 pub mod train;
 
@@ -53,4 +55,5 @@ pub use config::{WindowConfig, WindowSpec};
 pub use features::WindowLayout;
 pub use filter::{WindowEkf, WindowRun};
 pub use model::{VelocityEstimate, WindowModel, WindowNorm};
+pub use nhc_filter::{WindowNhc, WindowNhcRun};
 pub use train::{train_window, WindowEpoch, WindowStepLoss, WindowTrainer, WindowTraining};
