@@ -24,7 +24,7 @@
 //!
 //! The bias b_z only corrects the heading of the fit; it is not carried to a test run (a
 //! MEMS gyro's turn-on bias changes from one power-on to the next: 0.26 to 0.61 deg/s over the
-//! four RC-car runs of `../shared`-style data, docs/methods.md).
+//! four real RC-car training runs, docs/methods.md).
 
 use super::ekf_nhc::ekf_nhc_params;
 use super::fit_files::read_fit;
