@@ -271,6 +271,8 @@ pub enum Part {
     Ablation,
     /// Paper protocol vs unseen-path protocol, and the dataset variants.
     Protocols,
+    /// The Monte Carlo consistency test of every filter (the profile's [consistency] runs).
+    Consistency,
 }
 
 /// Arguments of `reproduce`.

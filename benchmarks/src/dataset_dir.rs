@@ -90,6 +90,11 @@ pub struct TrajectoryEntry {
     /// What `import` found and did (an imported recording only).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub import: Option<ImportFacts>,
+    /// The reference's position noise, one sigma per axis \[m\] (an imported recording: its
+    /// map's `reference.position_sigma_m`, e.g. about 0.1 for RTK); the filters start no
+    /// more certain than it, and their NEES is taken against P plus it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reference_sigma_m: Option<f64>,
 }
 
 /// The IMU figures of a recording, in the units of their names.

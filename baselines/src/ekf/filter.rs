@@ -287,6 +287,25 @@ impl ErrorStateEkf {
         )
     }
 
+    /// NEES of position (3 dof) against a reference pose that has its own noise, of variances
+    /// `reference_var` north, east, down [m^2] (an RTK fix, say): the error is compared with
+    /// P plus that noise, the covariance of estimate minus reference.
+    ///
+    /// # Errors
+    /// [`Error::NotPositiveDefinite`] when that sum is not positive definite.
+    pub fn nees_position_against(
+        &self,
+        reference: &PoseSample,
+        reference_var: [f64; 3],
+    ) -> Result<f64> {
+        let e = self.error_against(reference, None);
+        let mut c = self.p.fixed_view::<3, 3>(POS, POS).into_owned();
+        for (i, v) in reference_var.iter().enumerate() {
+            c[(i, i)] += v;
+        }
+        nees(&e.fixed_rows::<3>(POS).into_owned(), &c, self.t())
+    }
+
     /// NEES of position, velocity and attitude (9 dof) against a truth pose.
     ///
     /// # Errors

@@ -37,6 +37,7 @@
 //! max_gyro_std_rad_per_s = 0.01
 //! start_probability = 0.999          # chi-square test of mean f against the filter at rest
 //! max_rate_residual_rad_per_s = 0.01 # |mean w - w at rest|
+//! max_start_speed_mps = 0.05         # the filter's speed estimate when a stop starts
 //! onset_window_s = 0.1               # short window that ends a stop (see ekf::stops)
 //! onset_accel_mps2 = 0.01            # |short mean f - stop reference|
 //! onset_rate_rad_per_s = 0.002       # |short mean w - stop reference|
@@ -280,6 +281,32 @@ impl FilterParams {
         self.initial_sigma.gyro_bias = gyro_bias_sigma(tg, self.gyro_bias_gm_sigma);
         Ok(self)
     }
+
+    /// These parameters with initial sigmas of at least `position` \[m\], `velocity` [m/s],
+    /// `tilt` and `yaw` \[rad\]: a filter started from a reference sample is no more certain of
+    /// its initial state than that sample's noise (the configured sigmas stay where larger).
+    ///
+    /// # Errors
+    /// [`crate::Error::InvalidParameter`] (fields `initial.*`) for a value that is not finite
+    /// and >= 0.
+    pub fn with_initial_at_least(
+        mut self,
+        position: f64,
+        velocity: f64,
+        tilt: f64,
+        yaw: f64,
+    ) -> Result<Self> {
+        let s = &mut self.initial_sigma;
+        s.position = s
+            .position
+            .max(validate::non_negative("initial.position", position)?);
+        s.velocity = s
+            .velocity
+            .max(validate::non_negative("initial.velocity", velocity)?);
+        s.tilt = s.tilt.max(validate::non_negative("initial.tilt", tilt)?);
+        s.yaw = s.yaw.max(validate::non_negative("initial.yaw", yaw)?);
+        Ok(self)
+    }
 }
 
 /// Initial 1-sigma uncertainty in SI units (validated: a part of [`FilterParams`]).
@@ -436,6 +463,14 @@ pub struct ZuptSpec {
     /// Largest norm of the window-mean angular rate minus the expected rate at rest (Earth rate
     /// for the full mechanization, plus the bias estimate) [rad/s].
     pub max_rate_residual_rad_per_s: f64,
+    /// Largest speed of the filter's estimate at which a stop may start [m/s]. An IMU cannot
+    /// tell rest from motion at constant velocity (on a straight leg its windows are as quiet
+    /// as at rest, and the specific force is the gravity reaction alone), but a vehicle that
+    /// stops has decelerated first, and the filter has integrated that deceleration; without
+    /// this test a robot driving a straight leg at 0.13 m/s was stopped by the filter within
+    /// seconds (docs/methods.md, EKF-NHC). The default is below the slowest cruise speed of
+    /// the platforms the suite simulates (the robot's 0.11 m/s).
+    pub max_start_speed_mps: f64,
     /// Length of the short window whose mean ends a stop when it leaves the stop's
     /// reference \[s\].
     pub onset_window_s: f64,
@@ -457,6 +492,7 @@ impl Default for ZuptSpec {
             max_gyro_std_rad_per_s: 0.01,
             start_probability: 0.999,
             max_rate_residual_rad_per_s: 0.01,
+            max_start_speed_mps: 0.05,
             // a 0.1 s mean of Xsens DOT noise at 120 Hz has a norm of about 0.0065 m/s^2 and
             // 7e-4 rad/s; the onset thresholds are 1.5x and 3x that (a false onset at rest only
             // costs updates, a late one lets the filter learn a pulling-away acceleration as bias)
@@ -527,6 +563,7 @@ pub struct ZuptParams {
     spread: StationarityThresholds,
     start_probability: f64,
     max_rate_residual: f64,
+    max_start_speed: f64,
     onset_window: f64,
     onset_accel: f64,
     onset_rate: f64,
@@ -553,6 +590,10 @@ impl ZuptParams {
     /// Largest norm of the window-mean rate minus the rate expected at rest [rad/s].
     pub fn max_rate_residual(&self) -> f64 {
         self.max_rate_residual
+    }
+    /// Largest speed of the filter's estimate at which a stop may start [m/s].
+    pub fn max_start_speed(&self) -> f64 {
+        self.max_start_speed
     }
     /// Short onset window \[s\].
     pub fn onset_window(&self) -> f64 {
@@ -680,6 +721,10 @@ impl EkfNhcSpec {
             max_rate_residual: validate::positive(
                 "ekf-nhc.zupt.max_rate_residual_rad_per_s",
                 z.max_rate_residual_rad_per_s,
+            )?,
+            max_start_speed: validate::positive(
+                "ekf-nhc.zupt.max_start_speed_mps",
+                z.max_start_speed_mps,
             )?,
             onset_window: validate::in_interval(
                 "ekf-nhc.zupt.onset_window_s",

@@ -36,6 +36,7 @@ pub struct EkfNhc {
     params: EkfNhcParams,
     stats: EkfRunStats,
     nhc_nis: Vec<f64>,
+    nhc_nis_t: Vec<f64>,
 }
 
 impl EkfNhc {
@@ -48,6 +49,7 @@ impl EkfNhc {
             params,
             stats: EkfRunStats::default(),
             nhc_nis: Vec::new(),
+            nhc_nis_t: Vec::new(),
         }
     }
 
@@ -64,6 +66,11 @@ impl EkfNhc {
     /// The NIS of every NHC update of the last run (2 degrees of freedom each).
     pub fn nhc_nis(&self) -> &[f64] {
         &self.nhc_nis
+    }
+
+    /// The times \[s\] of the NHC updates of [`EkfNhc::nhc_nis`], in the same order.
+    pub fn nhc_nis_times(&self) -> &[f64] {
+        &self.nhc_nis_t
     }
 
     /// Runs the filter, calling `observe(k, &filter)` after epoch `k` (0 = the initial state),
@@ -97,6 +104,7 @@ impl EkfNhc {
         nav::navigator::validate_imu(imu)?;
         self.stats = EkfRunStats::default();
         self.nhc_nis.clear();
+        self.nhc_nis_t.clear();
         let mut ekf = ErrorStateEkf::new(self.params.filter(), initial, imu[0].t);
         let mut out = Vec::with_capacity(imu.len());
         out.push(ekf.pose());
@@ -150,6 +158,7 @@ impl EkfNhc {
                     ekf.update(&at, None)?
                 };
                 self.nhc_nis.push(outcome.nis);
+                self.nhc_nis_t.push(imu[k].t);
                 self.stats.nhc_updates += 1;
             }
             aid(k, &mut ekf)?;

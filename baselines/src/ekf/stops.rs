@@ -6,7 +6,11 @@
 //! specific force agrees with the filter's expectation at rest: with u = [0, 0, -g] and the
 //! filter's C_b^n and bias estimate, r = mean f - (C_n^b u + b_a) has, to first order,
 //! r = -C_n^b [u x] psi - delta b_a + noise, so its covariance is S = J P J^T + (N_a^2 f_s / n) I
-//! and the test is r^T S^-1 r below the chi-square(3) quantile of `start_probability`. Those
+//! and the test is r^T S^-1 r below the chi-square(3) quantile of `start_probability`; and the
+//! filter's speed estimate is below `max_start_speed_mps` (an IMU alone cannot tell rest from
+//! motion at constant velocity, whose windows are as quiet and whose specific force is the
+//! same gravity reaction; a vehicle that stops has decelerated first, and the filter has
+//! integrated the deceleration into its velocity). Those
 //! window means become the stop's reference. The stop **lasts** while the long window keeps a
 //! small spread and the short onset window (`onset_window_s`) stays within the onset thresholds
 //! of the reference.
@@ -21,7 +25,7 @@
 use super::consistency::{chi_square_quantile, nis};
 use super::filter::ErrorStateEkf;
 use super::hyperparams::ZuptParams;
-use super::state::{ATT, BA, N};
+use super::state::{ATT, BA, N, VEL};
 use crate::error::Result;
 use crate::stationary::{causal_window_stats, WindowStats};
 use nalgebra::{Matrix3, SMatrix, Vector3};
@@ -65,6 +69,11 @@ impl StopDetector {
     /// Whether the long window at epoch `k` is consistent with rest for `ekf`.
     fn starts(&self, long: &WindowStats, ekf: &ErrorStateEkf) -> bool {
         let nominal = ekf.nominal();
+        let v_max = self.params.max_start_speed();
+        let p_vv = ekf.covariance().fixed_view::<3, 3>(VEL, VEL);
+        if nominal.v_n().norm() > v_max || p_vv.trace().sqrt() > 0.5 * v_max {
+            return false;
+        }
         let (f0, w0) = nominal.rest_measurement();
         if (long.mean_w - w0 - nominal.gyro_bias).norm() > self.params.max_rate_residual() {
             return false;

@@ -21,12 +21,13 @@ use std::path::Path;
 use std::time::Instant;
 
 /// Parts in the order they run.
-pub const ALL_PARTS: [Part; 5] = [
+pub const ALL_PARTS: [Part; 6] = [
     Part::Rosbot,
     Part::Auv,
     Part::Crossval,
     Part::Ablation,
     Part::Protocols,
+    Part::Consistency,
 ];
 
 fn part_name(p: Part) -> &'static str {
@@ -36,6 +37,7 @@ fn part_name(p: Part) -> &'static str {
         Part::Crossval => "crossval",
         Part::Ablation => "ablation",
         Part::Protocols => "protocols",
+        Part::Consistency => "consistency",
     }
 }
 
@@ -114,6 +116,7 @@ pub fn run(args: ReproduceArgs) -> Result<()> {
             Part::Crossval => parts::crossval(&mut study),
             Part::Ablation => parts::ablation(&mut study),
             Part::Protocols => parts::protocols(&mut study),
+            Part::Consistency => parts::consistency(&mut study),
         }
         .with_context(|| format!("part {name}"))?;
         let stored = StoredPart {

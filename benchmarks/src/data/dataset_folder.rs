@@ -81,6 +81,7 @@ pub fn write_dataset(
             .into(),
             imu_figures: None,
             import: None,
+            reference_sigma_m: None,
         });
     }
     let file = crate::dataset_dir::DatasetFile {

@@ -14,7 +14,7 @@
 
 use super::simulated::drift_inputs;
 use crate::dataset_dir::DatasetFile;
-use crate::vocabulary::record::{plane_of_platform, truth_at_epochs, TrajectoryRecord};
+use crate::vocabulary::record::{plane_of_platform, truth_at_epochs, GtNoise, TrajectoryRecord};
 use anyhow::{Context, Result};
 use baselines::metrics::{path_length_denoised, polyline_length};
 use std::path::Path;
@@ -111,7 +111,8 @@ pub fn records_from_dir(
                     imu_path.display()
                 )
             })?;
-            let (truth, truth_at_gt, d) = if run.join("truth.csv").is_file() {
+            let noise_free = run.join("truth.csv").is_file();
+            let (truth, truth_at_gt, d) = if noise_free {
                 let truth = read("truth.csv")?;
                 let at = truth_at_epochs(&truth, &gt);
                 let d = polyline_length(&truth, plane);
@@ -149,6 +150,12 @@ pub fn records_from_dir(
                 full_earth: t.earth_model == "full",
                 drift: drift.unwrap_or_default(),
                 imu_figures,
+                gt_noise: match (&scenario, t.reference_sigma_m) {
+                    (Some(s), _) => Some(GtNoise::of_scenario(s.ground_truth())),
+                    (None, Some(sigma)) => Some(GtNoise::position_only(sigma)),
+                    (None, None) => None,
+                },
+                scored_against_gt: !noise_free,
             })
         })
         .collect()

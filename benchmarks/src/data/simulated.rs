@@ -2,6 +2,7 @@
 //! paper's trajectories (one IMU of one scenario each), with sparse noisy GT for training and
 //! initialisation and the noise-free truth at the GT epochs for evaluation.
 
+use crate::vocabulary::record::GtNoise;
 use crate::vocabulary::record::{plane_of, truth_at_epochs, TrajectoryRecord};
 use anyhow::{Context, Result};
 use baselines::metrics::{polyline_length, ErrorPlane};
@@ -50,6 +51,8 @@ pub fn records_of(
                 full_earth,
                 drift: drift_inputs(&cfg.model, scenario, d, duration),
                 imu_figures: None,
+                gt_noise: Some(GtNoise::of_scenario(scenario.ground_truth())),
+                scored_against_gt: false,
             })
         })
         .collect()
@@ -61,9 +64,31 @@ pub fn records_of(
 /// # Errors
 /// An unknown dataset or a simulation failure.
 pub fn load_dataset(name: &str, run: u64) -> Result<BTreeMap<String, TrajectoryRecord>> {
+    load_trajectories(name, run, None)
+}
+
+/// [`load_dataset`] restricted to the trajectories `only` (all of them for `None`): only
+/// their scenarios are simulated.
+///
+/// # Errors
+/// An unknown dataset or trajectory, or a simulation failure.
+pub fn load_trajectories(
+    name: &str,
+    run: u64,
+    only: Option<&[String]>,
+) -> Result<BTreeMap<String, TrajectoryRecord>> {
     let ds = sim::datasets::dataset(name)?;
+    if let Some(only) = only {
+        if let Some(n) = only.iter().find(|n| ds.trajectory(n).is_none()) {
+            anyhow::bail!("dataset {name} has no trajectory {n}");
+        }
+    }
     let mut by_scenario: BTreeMap<String, Vec<(String, String)>> = BTreeMap::new();
-    for t in &ds.trajectories {
+    for t in ds
+        .trajectories
+        .iter()
+        .filter(|t| only.is_none_or(|o| o.contains(&t.name)))
+    {
         by_scenario
             .entry(t.scenario.clone())
             .or_default()

@@ -2,6 +2,7 @@
 //!
 //! | module | job |
 //! |---|---|
+//! | [`consistency`] | the Monte Carlo consistency test: the average NEES and NIS over runs, epoch by epoch, against their chi-square band |
 //! | [`profile`] | quick / paper profiles (data files) |
 //! | [`reference`](mod@reference) | unaided-INS drift reference curves (linear covariance analysis along the true path) |
 //! | [`study`] | shared context: datasets and trained models, computed once |
@@ -12,6 +13,7 @@
 //! | [`sweep`] | the study's sweeps: grid parameters applied to a dataset, every method of a run point |
 //! | [`sweep_render`] | the curves of a finished sweep |
 
+pub mod consistency;
 pub mod paper;
 pub mod parts;
 pub mod profile;

@@ -40,6 +40,51 @@ pub struct ProfileSpec {
     /// The methods of the study's tables, per platform (registry ids).
     #[serde(default)]
     pub methods: MethodsSpec,
+    /// The Monte Carlo consistency test (part `consistency`).
+    #[serde(default)]
+    pub consistency: ConsistencySpec,
+}
+
+/// The `[consistency]` section: the Monte Carlo consistency test of every filter (part
+/// `consistency`, `experiments::consistency`).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ConsistencySpec {
+    /// Independent runs per trajectory (M; runs `--run`, `--run` + 1, ...), at least 2.
+    pub runs: usize,
+    /// Epochs before this time since the start are not tested \[s\] (the filter's initial
+    /// transient).
+    pub settle_s: f64,
+}
+
+impl Default for ConsistencySpec {
+    fn default() -> Self {
+        Self {
+            runs: 20,
+            settle_s: 10.0,
+        }
+    }
+}
+
+impl ConsistencySpec {
+    /// Checks the ranges.
+    ///
+    /// # Errors
+    /// Fewer than 2 runs, more than 1000, or a negative or non-finite settling time, naming
+    /// the field.
+    pub fn check(self) -> Result<Self> {
+        anyhow::ensure!(
+            (2..=1000).contains(&self.runs),
+            "consistency.runs = {}: allowed values are 2 to 1000",
+            self.runs
+        );
+        anyhow::ensure!(
+            self.settle_s.is_finite() && self.settle_s >= 0.0,
+            "consistency.settle_s = {}: must be a finite number of seconds >= 0",
+            self.settle_s
+        );
+        Ok(self)
+    }
 }
 
 /// The `[methods]` section: the registry ids the study's method tables (main tables and the
@@ -137,6 +182,8 @@ pub struct Profile {
     pub(crate) robot_methods: Vec<String>,
     /// The ids of the AUV tables' methods.
     pub(crate) auv_methods: Vec<String>,
+    /// The Monte Carlo consistency test's settings.
+    pub(crate) consistency: ConsistencySpec,
     /// The profile file's text (hashed into the manifest).
     pub(crate) text: String,
 }
@@ -249,6 +296,10 @@ impl Profile {
             registry,
             robot_methods,
             auv_methods,
+            consistency: spec
+                .consistency
+                .check()
+                .with_context(|| format!("{origin}: section [consistency]"))?,
             text: text.to_string(),
         })
     }

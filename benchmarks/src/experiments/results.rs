@@ -186,6 +186,9 @@ pub struct PartResults {
     /// benchmark); absent for the study's parts, whose platform follows from their names.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub platform: Option<String>,
+    /// The Monte Carlo consistency test (part `consistency` only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub monte_carlo: Option<super::consistency::MonteCarlo>,
 }
 
 /// The whole study.

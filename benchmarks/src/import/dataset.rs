@@ -52,6 +52,7 @@ pub fn write_dataset(
             earth_model: if rec.geodetic { "full" } else { "flat" }.into(),
             imu_figures: rec.figures.clone(),
             import: Some(rec.facts.clone()),
+            reference_sigma_m: rec.reference_sigma_m,
         });
         lines.push(summary(name, rec));
     }

@@ -170,6 +170,11 @@ pub struct ReferenceMap {
     /// `rad` or `deg` (default `rad`).
     #[serde(default)]
     pub attitude_unit: Option<String>,
+    /// The reference's position noise, one sigma per axis \[m\] (a datasheet figure: about
+    /// 0.01-0.02 for RTK fixed, 0.1 for the RTK of the DOT recordings, meters for a GNSS
+    /// fix); written into `dataset.toml` for the filters' initial sigma and NEES.
+    #[serde(default)]
+    pub position_sigma_m: Option<f64>,
 }
 
 /// A map file.
@@ -295,6 +300,11 @@ impl ImportMap {
     pub fn check(&self) -> Result<()> {
         time_scale("imu.time_unit", &self.imu.time_unit)?;
         time_scale("reference.time_unit", &self.reference.time_unit)?;
+        if let Some(v) = self.reference.position_sigma_m {
+            if !(v.is_finite() && v > 0.0 && v <= 1000.0) {
+                bail!("reference.position_sigma_m = {v}: must be a number of metres in (0, 1000]");
+            }
+        }
         if !["m/s^2", "g"].contains(&self.imu.accel_unit.as_str()) {
             bail!(
                 "imu.accel_unit = '{}': allowed values are m/s^2, g",

@@ -58,6 +58,8 @@ pub struct Imported {
     pub facts: ImportFacts,
     /// The IMU figures, when the log has a static window or the map a preset.
     pub figures: Option<ImuFiguresEntry>,
+    /// The reference's position noise from the map \[m\].
+    pub reference_sigma_m: Option<f64>,
 }
 
 /// The IMU log read, cleaned and converted.
@@ -334,5 +336,6 @@ pub fn import(
         geodetic,
         facts,
         figures,
+        reference_sigma_m: map.reference.position_sigma_m,
     })
 }

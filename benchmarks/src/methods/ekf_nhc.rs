@@ -5,9 +5,7 @@
 //! (its `[ekf-nhc]` table).
 
 use super::shared::{baseline_config, navigate_baseline};
-use crate::vocabulary::evaluation::{
-    reference_index, score, Evaluation, FilterConsistency, Statistic,
-};
+use crate::vocabulary::evaluation::{score, Evaluation, FilterConsistency, NeesAtReference};
 use crate::vocabulary::method::{Cells, Fit, Kind, MethodContext, MethodInfo, Split};
 use crate::vocabulary::names;
 use crate::vocabulary::record::TrajectoryRecord;
@@ -26,6 +24,7 @@ pub const EKF_NHC: MethodInfo = MethodInfo {
     colour: PALETTE[11],
     paper_row: None,
     pointwise: false,
+    covariance: true,
     platforms: &[Platform::Robot],
     fit: Fit::Nothing,
     train: None,
@@ -44,9 +43,28 @@ pub fn ekf_nhc_params(
     rec: &TrajectoryRecord,
 ) -> Result<baselines::ekf::EkfNhcParams> {
     let p = config.ekf_nhc();
-    Ok(match &rec.imu_figures {
-        Some(f) => p.with_filter(f.match_filter(p.filter())?),
-        None => p,
+    let filter = match &rec.imu_figures {
+        Some(f) => f.match_filter(p.filter())?,
+        None => p.filter(),
+    };
+    Ok(p.with_filter(from_reference(filter, rec)?))
+}
+
+/// `filter` started no more certain than the record's first GT sample: its initial sigmas
+/// at least the GT's noise where the dataset states it (`TrajectoryRecord::gt_noise`).
+///
+/// # Errors
+/// A noise figure that is not finite and >= 0.
+pub fn from_reference(
+    filter: baselines::ekf::FilterParams,
+    rec: &TrajectoryRecord,
+) -> Result<baselines::ekf::FilterParams> {
+    Ok(match rec.gt_noise {
+        Some(n) => {
+            let (position, velocity, tilt, yaw) = n.largest();
+            filter.with_initial_at_least(position, velocity, tilt, yaw)?
+        }
+        None => filter,
     })
 }
 
@@ -57,21 +75,20 @@ pub fn ekf_nhc_params(
 /// Navigation or evaluation failures, naming the trajectory.
 pub fn run_ekf_nhc(config: &BaselinesConfig, rec: &TrajectoryRecord) -> Result<Evaluation> {
     let mut filter = baselines::ekf::EkfNhc::new(ekf_nhc_params(config, rec)?);
-    let index = reference_index(&rec.imu, &rec.truth_at_gt);
-    let mut nees = Vec::new();
+    let mut nees = NeesAtReference::new(rec);
     let est = filter
         .run_observed(&rec.imu, &rec.initial(), |k, ekf| {
-            if let Some(j) = index[k] {
-                nees.push(ekf.nees_position(&rec.truth_at_gt[j])?);
-            }
-            Ok(())
+            nees.observe(k, |truth, var| ekf.nees_position_against(truth, var))
         })
         .with_context(|| format!("{} on {}", names::EKF_NHC, rec.name))?;
     let mut e = score(names::EKF_NHC, rec, &est)?;
-    e.consistency = Some(FilterConsistency {
-        nees_position: Statistic::of(&nees, 3)?,
-        nis: Statistic::of(filter.nhc_nis(), 2)?,
-    });
+    let nis = filter
+        .nhc_nis_times()
+        .iter()
+        .zip(filter.nhc_nis())
+        .map(|(t, v)| [*t, *v])
+        .collect();
+    e.consistency = Some(FilterConsistency::of(nees.series, nis, 2)?);
     Ok(e)
 }
 

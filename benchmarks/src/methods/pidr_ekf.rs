@@ -5,10 +5,9 @@
 //! row uses), its `navigate` and its configuration text; `train` trains its PiDR network
 //! ([`super::networks::train_network`]).
 
+use super::ekf_nhc::from_reference;
 use super::networks::{model_dir, train_network};
-use crate::vocabulary::evaluation::{
-    reference_index, score, Evaluation, FilterConsistency, Statistic,
-};
+use crate::vocabulary::evaluation::{score, Evaluation, FilterConsistency, NeesAtReference};
 use crate::vocabulary::method::{
     Cells, Fit, Kind, MethodContext, MethodInfo, NavigateInput, Split,
 };
@@ -29,6 +28,7 @@ pub const PIDR_EKF: MethodInfo = MethodInfo {
     colour: PALETTE[2],
     paper_row: Some("PiDR-EKF"),
     pointwise: false,
+    covariance: true,
     platforms: &[Platform::Robot, Platform::Auv],
     fit: Fit::Network(pidr::ModelKind::Pidr),
     train: Some(train_network),
@@ -117,7 +117,7 @@ pub fn pidr_ekf_config(
     if let Some(f) = &rec.imu_figures {
         // a recording's own figures (imported): what they do not give stays configured
         let filter = f.match_filter(section.filter().with_mechanization(mechanization))?;
-        return Ok(section.with_filter(filter));
+        return Ok(section.with_filter(from_reference(filter, rec)?));
     }
     let filter = section
         .filter()
@@ -128,7 +128,7 @@ pub fn pidr_ekf_config(
             accel_turn_on_bias: d.accel_bias.max(1e-3 * MILLI_G),
             gyro_turn_on_bias: d.gyro_bias.max(1e-3 * DEG_PER_H),
         })?;
-    Ok(section.with_filter(filter))
+    Ok(section.with_filter(from_reference(filter, rec)?))
 }
 
 /// The PiDR-EKF measurement noise R of a trained model: the network's error statistics on
@@ -170,27 +170,20 @@ pub fn run_pidr_ekf(
     };
     let source = |imu: &[ImuSample]| model.predict(imu);
     let mut filter = pidr::PidrEkf::new(source, cfg, noise)?;
-    let index = reference_index(&rec.imu, &rec.truth_at_gt);
-    let mut nees = Vec::new();
+    let mut nees = NeesAtReference::new(rec);
     let est = filter
         .run_observed(&rec.imu, &rec.initial(), |k, ekf| {
-            if let Some(j) = index[k] {
-                let v = ekf
-                    .nees_position(&rec.truth_at_gt[j])
-                    .map_err(pidr::pidr_ekf::from_baselines)?;
-                nees.push(v);
-            }
-            Ok(())
+            nees.observe(k, |truth, var| {
+                ekf.nees_position_against(truth, var)
+                    .map_err(pidr::pidr_ekf::from_baselines)
+            })
         })
         .with_context(|| format!("PiDR-EKF on {}", rec.name))?;
     let mut e = score(names::PIDR_EKF, rec, &est)?;
-    let nis = filter
+    let (nis, dof) = filter
         .last_run()
-        .map(|r| (r.updates.iter().map(|u| u.nis).collect::<Vec<_>>(), r.dof))
+        .map(|r| (r.updates.iter().map(|u| [u.t, u.nis]).collect(), r.dof))
         .unwrap_or_default();
-    e.consistency = Some(FilterConsistency {
-        nees_position: Statistic::of(&nees, 3)?,
-        nis: Statistic::of(&nis.0, nis.1.max(1))?,
-    });
+    e.consistency = Some(FilterConsistency::of(nees.series, nis, dof)?);
     Ok(e)
 }

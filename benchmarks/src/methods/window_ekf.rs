@@ -8,9 +8,7 @@
 use super::fit_files::store_dir;
 use super::pidr_ekf::pidr_ekf_config;
 use crate::data::training::training_data;
-use crate::vocabulary::evaluation::{
-    reference_index, score, Evaluation, FilterConsistency, Statistic,
-};
+use crate::vocabulary::evaluation::{score, Evaluation, FilterConsistency, NeesAtReference};
 use crate::vocabulary::method::{
     Cells, Fit, Kind, MethodContext, MethodInfo, NavigateInput, Split, TrainRequest,
 };
@@ -34,6 +32,7 @@ pub const WINDOW_EKF: MethodInfo = MethodInfo {
     colour: PALETTE[8],
     paper_row: None,
     pointwise: false,
+    covariance: true,
     platforms: &[Platform::Robot, Platform::Auv],
     fit: Fit::Window,
     train: Some(train_window),
@@ -81,25 +80,21 @@ pub fn run_window_ekf(
 ) -> Result<Evaluation> {
     let filter = pidr_ekf_config(section, rec)?.filter();
     let mut f = WindowEkf::new(model.clone(), filter, nhc);
-    let index = reference_index(&rec.imu, &rec.truth_at_gt);
-    let mut nees = Vec::new();
+    let mut nees = NeesAtReference::new(rec);
     let est = f
         .run_observed(&rec.imu, &rec.initial(), |k, ekf| {
-            if let Some(j) = index[k] {
-                nees.push(
-                    ekf.nees_position(&rec.truth_at_gt[j])
-                        .map_err(pidr::pidr_ekf::from_baselines)?,
-                );
-            }
-            Ok(())
+            nees.observe(k, |truth, var| {
+                ekf.nees_position_against(truth, var)
+                    .map_err(pidr::pidr_ekf::from_baselines)
+            })
         })
         .with_context(|| format!("{} on {}", names::WINDOW_EKF_ID, rec.name))?;
     let mut e = score(names::WINDOW_EKF, rec, &est)?;
-    let nis = f.last_run().map(|r| r.nis.clone()).unwrap_or_default();
-    e.consistency = Some(FilterConsistency {
-        nees_position: Statistic::of(&nees, 3)?,
-        nis: Statistic::of(&nis, 3)?,
-    });
+    let nis = f
+        .last_run()
+        .map(|r| r.nis_t.iter().zip(&r.nis).map(|(t, v)| [*t, *v]).collect())
+        .unwrap_or_default();
+    e.consistency = Some(FilterConsistency::of(nees.series, nis, 3)?);
     Ok(e)
 }
 

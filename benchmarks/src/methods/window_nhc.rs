@@ -30,9 +30,7 @@ use super::ekf_nhc::ekf_nhc_params;
 use super::fit_files::read_fit;
 use super::shared::{baseline_config, baselines_config_of, model_of};
 use super::window_ekf::train_window_with;
-use crate::vocabulary::evaluation::{
-    reference_index, score, Evaluation, FilterConsistency, Statistic,
-};
+use crate::vocabulary::evaluation::{score, Evaluation, FilterConsistency, NeesAtReference};
 use crate::vocabulary::method::{
     Cells, Fit, Kind, MethodContext, MethodInfo, NavigateInput, Split, TrainRequest,
 };
@@ -56,6 +54,7 @@ pub const WINDOW_NHC: MethodInfo = MethodInfo {
     colour: PALETTE[9],
     paper_row: None,
     pointwise: false,
+    covariance: true,
     platforms: &[Platform::Robot],
     fit: Fit::Window,
     train: Some(train_window_nhc),
@@ -97,28 +96,27 @@ pub fn run_window_nhc(
     rec: &TrajectoryRecord,
 ) -> Result<Evaluation> {
     let mut f = fit.filter(model, ekf_nhc_params(config, rec)?)?;
-    let index = reference_index(&rec.imu, &rec.truth_at_gt);
-    let mut nees = Vec::new();
+    let mut nees = NeesAtReference::new(rec);
     let est = f
         .run_observed(&rec.imu, &rec.initial(), |k, ekf| {
-            if let Some(j) = index[k] {
-                nees.push(
-                    ekf.nees_position(&rec.truth_at_gt[j])
-                        .map_err(pidr::pidr_ekf::from_baselines)?,
-                );
-            }
-            Ok(())
+            nees.observe(k, |truth, var| {
+                ekf.nees_position_against(truth, var)
+                    .map_err(pidr::pidr_ekf::from_baselines)
+            })
         })
         .with_context(|| format!("{} on {}", names::WINDOW_NHC_ID, rec.name))?;
     let mut e = score(names::WINDOW_NHC, rec, &est)?;
     let nis = f
         .last_run()
-        .map(|r| r.speed_nis.clone())
+        .map(|r| {
+            r.speed_nis_t
+                .iter()
+                .zip(&r.speed_nis)
+                .map(|(t, v)| [*t, *v])
+                .collect()
+        })
         .unwrap_or_default();
-    e.consistency = Some(FilterConsistency {
-        nees_position: Statistic::of(&nees, 3)?,
-        nis: Statistic::of(&nis, 1)?,
-    });
+    e.consistency = Some(FilterConsistency::of(nees.series, nis, 1)?);
     Ok(e)
 }
 

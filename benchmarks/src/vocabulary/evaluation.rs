@@ -50,45 +50,43 @@ pub struct Evaluation {
     pub consistency: Option<FilterConsistency>,
 }
 
-/// Probability of the consistency intervals.
-pub const CONSISTENCY_PROBABILITY: f64 = 0.95;
-
-/// A NEES or NIS mean with its chi-square interval and verdict (see
-/// `baselines::ekf::ConsistencySummary`).
+/// A filter's NEES or NIS along one run, described by its mean: one run's values are
+/// correlated in time (the errors of neighbouring epochs are nearly the same), so no
+/// chi-square interval applies to them; the Monte Carlo test over independent runs
+/// (`experiments::consistency`) is the one with a probability attached.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct Statistic {
     /// Degrees of freedom of one value.
     pub dof: usize,
     /// Number of values.
     pub count: usize,
-    /// Mean.
+    /// Mean (about dof for a consistent filter).
     pub mean: f64,
-    /// Lower end of the 95 % interval of the mean under consistency.
-    pub lo: f64,
-    /// Upper end.
-    pub hi: f64,
-    /// Consistent, over-confident by a factor k, or under-confident by a factor k.
-    pub verdict: String,
 }
 
 impl Statistic {
     /// From values of `dof` degrees of freedom; `None` without values.
     ///
     /// # Errors
-    /// Non-finite values.
+    /// A non-finite value.
     pub fn of(values: &[f64], dof: usize) -> Result<Option<Self>> {
-        Ok(
-            baselines::ekf::ConsistencySummary::of(values, dof, CONSISTENCY_PROBABILITY)?.map(
-                |s| Self {
-                    dof,
-                    count: s.count,
-                    mean: s.mean,
-                    lo: s.interval.0,
-                    hi: s.interval.1,
-                    verdict: s.verdict(),
-                },
-            ),
-        )
+        if values.is_empty() {
+            return Ok(None);
+        }
+        if let Some(v) = values.iter().find(|v| !v.is_finite()) {
+            anyhow::bail!("a consistency statistic is not finite ({v})");
+        }
+        Ok(Some(Self {
+            dof,
+            count: values.len(),
+            mean: values.iter().sum::<f64>() / values.len() as f64,
+        }))
+    }
+
+    /// `mean / dof`: about 1 for a consistent filter, above 1 when its covariance is too
+    /// small.
+    pub fn factor(&self) -> f64 {
+        self.mean / self.dof.max(1) as f64
     }
 }
 
@@ -99,6 +97,75 @@ pub struct FilterConsistency {
     pub nees_position: Option<Statistic>,
     /// NIS of the filter's updates (NHC: 2 dof; PiDR-EKF: its measurement dimension).
     pub nis: Option<Statistic>,
+    /// (t \[s\], position NEES) at every reference epoch, for the Monte Carlo test; not stored.
+    #[serde(skip)]
+    pub nees_series: Vec<[f64; 2]>,
+    /// (t \[s\], NIS) of every update, for the Monte Carlo test; not stored.
+    #[serde(skip)]
+    pub nis_series: Vec<[f64; 2]>,
+}
+
+impl FilterConsistency {
+    /// From the position NEES at the reference epochs and the NIS of the updates (`nis_dof`
+    /// degrees of freedom each), both as (t, value).
+    ///
+    /// # Errors
+    /// A non-finite value.
+    pub fn of(nees: Vec<[f64; 2]>, nis: Vec<[f64; 2]>, nis_dof: usize) -> Result<Self> {
+        let values = |s: &[[f64; 2]]| s.iter().map(|p| p[1]).collect::<Vec<_>>();
+        Ok(Self {
+            nees_position: Statistic::of(&values(&nees), 3)?,
+            nis: Statistic::of(&values(&nis), nis_dof.max(1))?,
+            nees_series: nees,
+            nis_series: nis,
+        })
+    }
+}
+
+/// Collects a filter's position NEES against the noise-free truth at the reference epochs
+/// of a record (against the GT with its noise added to P where the record is scored against
+/// its GT: an imported recording), epoch by epoch as the filter runs (call
+/// [`NeesAtReference::observe`] from the filter's observer).
+pub struct NeesAtReference<'a> {
+    rec: &'a TrajectoryRecord,
+    index: Vec<Option<usize>>,
+    /// The reference's position variances [m^2] (zero for a noise-free truth).
+    reference_var: [f64; 3],
+    /// (t \[s\], NEES) so far.
+    pub series: Vec<[f64; 2]>,
+}
+
+impl<'a> NeesAtReference<'a> {
+    /// For the reference epochs of `rec`.
+    pub fn new(rec: &'a TrajectoryRecord) -> Self {
+        Self {
+            rec,
+            index: reference_index(&rec.imu, &rec.truth_at_gt),
+            reference_var: match (rec.scored_against_gt, rec.gt_noise) {
+                (true, Some(n)) => n.position_m.map(|s| s * s),
+                _ => [0.0; 3],
+            },
+            series: Vec::new(),
+        }
+    }
+
+    /// At IMU epoch `k`: when it is a reference epoch, `nees(reference, variances)` is kept
+    /// (the reference pose and its position variances, to be added to P).
+    ///
+    /// # Errors
+    /// The error of `nees`.
+    pub fn observe<E>(
+        &mut self,
+        k: usize,
+        nees: impl FnOnce(&PoseSample, [f64; 3]) -> std::result::Result<f64, E>,
+    ) -> std::result::Result<(), E> {
+        if let Some(j) = self.index.get(k).copied().flatten() {
+            let truth = &self.rec.truth_at_gt[j];
+            self.series
+                .push([truth.t, nees(truth, self.reference_var)?]);
+        }
+        Ok(())
+    }
 }
 
 /// For each IMU epoch, the index of the reference epoch at the same time, if any.

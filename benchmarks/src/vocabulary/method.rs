@@ -176,6 +176,9 @@ pub struct MethodInfo {
     pub paper_row: Option<&'static str>,
     /// Outputs one independent position per epoch (drawn as points, not a line).
     pub pointwise: bool,
+    /// Whether it is a filter that reports a covariance (NEES and NIS, and the Monte Carlo
+    /// consistency test of `reproduce --only consistency`).
+    pub covariance: bool,
     /// The platforms whose study tables run it when a profile names no methods.
     pub platforms: &'static [Platform],
     /// What `train` stores for it.

@@ -36,6 +36,55 @@ pub struct TrajectoryRecord {
     /// its static window or the map's preset); every EKF method is matched to them. `None`
     /// for simulated data, whose filters keep their configured figures.
     pub imu_figures: Option<crate::dataset_dir::ImuFiguresEntry>,
+    /// The noise of the GT samples, where the dataset states it (a simulated run: its
+    /// scenario's; an imported recording: its map's `reference.position_sigma_m`). The filters
+    /// start from the first GT sample, so their initial sigmas are at least these.
+    pub gt_noise: Option<GtNoise>,
+    /// Whether the record is scored against its GT itself (an imported recording has no
+    /// noise-free truth): a filter's NEES then compares its error with P plus the GT's noise.
+    pub scored_against_gt: bool,
+}
+
+/// The 1-sigma noise of a GT sample, per axis, SI units.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GtNoise {
+    /// Position north, east, down \[m\].
+    pub position_m: [f64; 3],
+    /// Velocity north, east, down \[m/s\] (0 where unknown).
+    pub velocity_mps: [f64; 3],
+    /// Roll, pitch, yaw \[rad\] (0 where unknown).
+    pub attitude_rad: [f64; 3],
+}
+
+impl GtNoise {
+    /// From a scenario's GT settings.
+    pub fn of_scenario(gt: &sim::scenario::GroundTruthConfig) -> Self {
+        Self {
+            position_m: gt.position_sigma_m,
+            velocity_mps: gt.velocity_sigma_mps,
+            attitude_rad: gt.attitude_sigma_rad,
+        }
+    }
+
+    /// Position noise alone, `sigma` on every axis.
+    pub fn position_only(sigma_m: f64) -> Self {
+        Self {
+            position_m: [sigma_m; 3],
+            velocity_mps: [0.0; 3],
+            attitude_rad: [0.0; 3],
+        }
+    }
+
+    /// The largest per-axis value of each group: (position, velocity, tilt, yaw).
+    pub fn largest(&self) -> (f64, f64, f64, f64) {
+        let max = |v: &[f64]| v.iter().copied().fold(0.0, f64::max);
+        (
+            max(&self.position_m),
+            max(&self.velocity_mps),
+            max(&self.attitude_rad[..2]),
+            self.attitude_rad[2],
+        )
+    }
 }
 
 impl TrajectoryRecord {

@@ -26,6 +26,8 @@ pub struct WindowRun {
     pub estimates: Vec<VelocityEstimate>,
     /// NIS of every velocity update (3 degrees of freedom each).
     pub nis: Vec<f64>,
+    /// The times \[s\] of those updates.
+    pub nis_t: Vec<f64>,
 }
 
 /// The windowed network fused in the error-state EKF.
@@ -84,6 +86,7 @@ impl WindowEkf {
         let mut run = WindowRun {
             estimates: estimates.clone(),
             nis: Vec::with_capacity(estimates.len()),
+            nis_t: Vec::with_capacity(estimates.len()),
         };
         let mut next = estimates.iter().peekable();
         for k in 1..imu.len() {
@@ -98,6 +101,7 @@ impl WindowEkf {
                     .update(&z, None)
                     .map_err(super::super::pidr_ekf::from_baselines)?;
                 run.nis.push(outcome.nis);
+                run.nis_t.push(imu[k].t);
                 if let Some(nhc) = &self.nhc {
                     ekf.update(nhc, None)
                         .map_err(super::super::pidr_ekf::from_baselines)?;

@@ -27,6 +27,7 @@ pub(super) fn new_part(part: &str, title: &str, dataset: &str) -> PartResults {
         notes: Vec::new(),
         wall_s: 0.0,
         platform: None,
+        monte_carlo: None,
     }
 }
 
@@ -75,6 +76,17 @@ pub(super) struct StudyContext<'a> {
     study: &'a mut Study,
     part: &'a mut PartResults,
     models: Vec<(ModelKind, Arc<pidr::TrainedModel>)>,
+}
+
+impl<'a> StudyContext<'a> {
+    /// The context of `study`, recording trainings into `part`.
+    pub(super) fn new(study: &'a mut Study, part: &'a mut PartResults) -> Self {
+        Self {
+            study,
+            part,
+            models: Vec::new(),
+        }
+    }
 }
 
 impl MethodContext for StudyContext<'_> {
@@ -137,11 +149,7 @@ pub(super) fn evaluate_methods(
         test,
     };
     let registry = study.profile.registry.clone();
-    let mut ctx = StudyContext {
-        study,
-        part,
-        models: Vec::new(),
-    };
+    let mut ctx = StudyContext::new(study, part);
     for id in registry.with_floors(methods) {
         let entry = registry.get(&id)?;
         let cells = match entry.builtin {

@@ -9,18 +9,21 @@
 //! | [`crossval`](mod@crossval) | `crossval`: AUV Sets 1-3 |
 //! | [`ablation`](mod@ablation) | `ablation`: PiDR's loss variants |
 //! | [`protocols`](mod@protocols) | `protocols`: paper protocol, unseen paths, dataset variants, exposure |
+//! | [`consistency`](mod@consistency) | `consistency`: the Monte Carlo consistency test of every filter |
 //! | [`benchmark`](mod@benchmark) | `benchmark`: a dataset folder |
 //! | `common` | what they share: the study's method context, a split's methods, the floors |
 
 pub mod ablation;
 pub mod benchmark;
 mod common;
+pub mod consistency;
 pub mod crossval;
 pub mod main;
 pub mod protocols;
 
 pub use ablation::{ablation, variant_label, FLOORS_GROUP};
 pub use benchmark::benchmark;
+pub use consistency::consistency;
 pub use crossval::crossval;
 pub use main::{auv, rosbot};
 pub use protocols::{

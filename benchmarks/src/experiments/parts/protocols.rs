@@ -18,7 +18,11 @@ use std::time::Instant;
 /// heading, rest time and size, recorded by the held-out IMUs.
 /// `suffix` picks the scenario variant (`""`, or [`sim::datasets::VIBRATION_SUFFIX`]) and
 /// `tag` is appended to the trajectory names.
-fn unseen_robot_records(run: u64, suffix: &str, tag: &str) -> Result<Vec<TrajectoryRecord>> {
+pub(super) fn unseen_robot_records(
+    run: u64,
+    suffix: &str,
+    tag: &str,
+) -> Result<Vec<TrajectoryRecord>> {
     use sim::trajectory::TrajectorySpec;
     let mut out = Vec::new();
     for (scen, traj, imu) in [

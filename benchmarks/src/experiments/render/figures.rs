@@ -232,3 +232,67 @@ fn loss_figure(part: &PartResults, s: Section, window: bool) -> Section {
     }
     s.chart(chart, stem, caption)
 }
+
+/// The grey of the Monte Carlo band (a colour no method uses).
+const BAND_GREY: reports::Rgb = reports::Rgb {
+    r: 150,
+    g: 150,
+    b: 150,
+};
+
+/// The Monte Carlo ANEES of every filter of `protocol` over time since the start (pooled over
+/// its trajectories where it has several), on a log axis, with the 95 % band of the pooled
+/// average; `None` without a row to draw.
+pub(super) fn monte_carlo_figure(
+    mc: &crate::experiments::consistency::MonteCarlo,
+    protocol: &str,
+) -> Option<LineChart> {
+    use crate::experiments::consistency::POOLED;
+    let rows: Vec<_> = mc.rows.iter().filter(|r| r.protocol == protocol).collect();
+    let pooled = rows.iter().any(|r| r.trajectory == POOLED);
+    let shown: Vec<_> = rows
+        .iter()
+        .filter(|r| (r.trajectory == POOLED) == pooled && r.nees.is_some())
+        .collect();
+    let first = shown.first()?.nees.as_ref()?;
+    let what = if pooled {
+        String::new()
+    } else {
+        format!(" {}", shown[0].trajectory)
+    };
+    let mut chart = LineChart::new(
+        format!("{protocol}{what}: ANEES, {} runs", mc.runs),
+        "time since the start [s]",
+        "average position NEES (3 dof)",
+    )
+    .with_log_y(true);
+    let (t0, t1) = shown
+        .iter()
+        .filter_map(|r| r.nees.as_ref())
+        .flat_map(|s| s.series.iter().map(|p| p[0]))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |a, t| {
+            (a.0.min(t), a.1.max(t))
+        });
+    chart = chart.with_band(
+        reports::Band::new(
+            format!("95 % band ({} values per epoch)", first.values_per_epoch),
+            vec![t0, t1],
+            vec![first.lo, first.lo],
+            vec![first.hi, first.hi],
+        )
+        .with_color(BAND_GREY),
+    );
+    for r in shown {
+        let s = r.nees.as_ref()?;
+        let (x, y): (Vec<f64>, Vec<f64>) = s
+            .series
+            .iter()
+            .filter(|p| p[1] > 0.0 && p[1].is_finite())
+            .map(|p| (p[0], p[1]))
+            .unzip();
+        if !x.is_empty() {
+            chart = chart.with_series(series(&r.method, x, y));
+        }
+    }
+    Some(chart)
+}

@@ -26,8 +26,8 @@ use failures::notes_paragraph;
 use figures::{bars, losses, part_figures};
 pub use metric::{main_table, main_tables, shown_tables, summary_tables, Layout};
 use tables::{
-    ablation_table, consistency_table, crossval_table, protocols_table, protocols_tables,
-    training_table, verdict_cells, verdict_table,
+    ablation_table, consistency_table, crossval_table, monte_carlo_table, protocols_table,
+    protocols_tables, training_table, verdict_cells, verdict_table,
 };
 
 /// A series named for a method, in the method's registry colour (other names keep the
@@ -232,6 +232,29 @@ pub fn write_report(results: &StudyResults, out: &Path) -> Result<()> {
                         && part.truth_tracks.keys().any(|k| g.test.contains(k))
                     {
                         s = part_figures(s, part, g, &format!("protocols-{i}"));
+                    }
+                }
+            }
+            "consistency" => {
+                if let Some(mc) = &part.monte_carlo {
+                    let mut protocols: Vec<&str> = Vec::new();
+                    for r in &mc.rows {
+                        if !protocols.contains(&r.protocol.as_str()) {
+                            protocols.push(&r.protocol);
+                        }
+                    }
+                    for (i, protocol) in protocols.iter().enumerate() {
+                        if let Some(t) = monte_carlo_table(mc, protocol) {
+                            tables.push((format!("consistency-{}", slug(protocol)), t.clone()));
+                            s = s.table(t);
+                        }
+                        if let Some(c) = figures::monte_carlo_figure(mc, protocol) {
+                            s = s.chart(
+                                c,
+                                format!("figures/consistency-{i}-{}", slug(protocol)),
+                                format!("{protocol}: the average position NEES over the runs at each reference epoch (log scale) per filter, pooled over the protocol's trajectories where it has several, and its 95 % band (grey): a consistent filter's curve stays inside the band at about 95 % of the epochs."),
+                            );
+                        }
                     }
                 }
             }

@@ -5,6 +5,7 @@ use super::{
     below_floor, best_floor, failed_cell, improvement_cell, mean, mean_over_test, mean_prmse,
     BELOW_FLOOR,
 };
+use crate::experiments::consistency::{McConsistency, MonteCarlo};
 use crate::experiments::paper::PaperTables;
 use crate::experiments::results::{Group, PartResults, StudyResults};
 use crate::vocabulary::evaluation::Evaluation;
@@ -270,7 +271,7 @@ fn protocols_of(part: &PartResults, title: &str, groups: &[&Group], columns: Vec
         .with_note("A network mapping (t, f, w) to absolute position can carry position only through t: under the unseen-path protocol it has no information about where the vehicle is. EKF-NHC uses motion constraints (information the paper's methods do not use) and is the classical aided baseline.")
 }
 
-/// NEES and NIS of the filters of a group, with their 95 % intervals and verdicts.
+/// NEES and NIS of the filters of a group on this one run, described by their means.
 pub(super) fn consistency_table(title: &str, g: &Group) -> Option<Table> {
     let rows: Vec<&Evaluation> = g
         .evaluations
@@ -281,42 +282,107 @@ pub(super) fn consistency_table(title: &str, g: &Group) -> Option<Table> {
         return None;
     }
     let mut t = Table::new(
-        format!("{title}: filter consistency (NEES against the truth, NIS of the updates)"),
+        format!("{title}: filter consistency on this run (mean NEES against the truth, mean NIS of the updates)"),
         vec![
             "Filter".into(),
             "Trajectory".into(),
-            "Position NEES (3 dof)".into(),
-            "NEES verdict".into(),
-            "NIS".into(),
-            "NIS verdict".into(),
+            "Position NEES (3 dof): mean".into(),
+            "NEES / dof".into(),
+            "NIS: mean".into(),
+            "NIS / dof".into(),
         ],
     );
     let show = |s: &Option<crate::vocabulary::evaluation::Statistic>| match s {
         Some(s) => (
-            format!(
-                "{:.2} ({} dof, 95 % interval {:.2} to {:.2}, n = {})",
-                s.mean, s.dof, s.lo, s.hi, s.count
-            ),
-            s.verdict.clone(),
+            format!("{:.2} ({} dof, {} values)", s.mean, s.dof, s.count),
+            format!("{:.2}", s.factor()),
         ),
         None => ("-".into(), "-".into()),
     };
     for e in rows {
         let c = e.consistency.as_ref()?;
-        let (nees, nees_v) = show(&c.nees_position);
-        let (nis, nis_v) = show(&c.nis);
+        let (nees, nees_f) = show(&c.nees_position);
+        let (nis, nis_f) = show(&c.nis);
         t.push_row(vec![
             Cell::text(&e.method),
             Cell::text(&e.trajectory),
             Cell::text(nees),
-            Cell::text(nees_v),
+            Cell::text(nees_f),
             Cell::text(nis),
-            Cell::text(nis_v),
+            Cell::text(nis_f),
         ]);
     }
     Some(t
-        .with_note("A consistent filter has a mean NEES equal to the error's dimension and a mean NIS equal to the measurement's. Over-confident by a factor k: the filter's covariance is k times too small (its errors are larger than it believes); under-confident: k times too large.")
-        .with_note("The intervals treat the values of one run as independent; along a run they are correlated in time, so the true intervals are wider. Read the factor first. EKF-NHC's NIS is that of its non-holonomic updates (2 dof); PiDR-EKF's that of the network's pose fixes."))
+        .with_note("A consistent filter has a mean NEES equal to the error's dimension and a mean NIS equal to the measurement's: a ratio to the dof above 1 means the filter's covariance is too small (its errors are larger than it believes), below 1 too large.")
+        .with_note("These are the means of one run, a description: along a run the values are correlated in time, so no chi-square interval applies. The Monte Carlo test (section 'Filter consistency: the Monte Carlo test') is the one with a probability attached. EKF-NHC's NIS is that of its non-holonomic updates (2 dof); PiDR-EKF's that of the network's pose fixes; PiDR-window-EKF's of its velocity updates (3 dof), PiDR-window-NHC's of its speed updates (1 dof)."))
+}
+
+/// The Monte Carlo consistency table of one protocol: per filter and trajectory (and pooled),
+/// the average NEES and NIS over the runs against their 95 % band.
+pub(super) fn monte_carlo_table(mc: &MonteCarlo, protocol: &str) -> Option<Table> {
+    let rows: Vec<&McConsistency> = mc.rows.iter().filter(|r| r.protocol == protocol).collect();
+    if rows.is_empty() {
+        return None;
+    }
+    let mut t = Table::new(
+        format!("{protocol}: Monte Carlo consistency over {} runs", mc.runs),
+        vec![
+            "Filter".into(),
+            "Trajectory".into(),
+            "Runs".into(),
+            "PRMSE [m] (mean of runs)".into(),
+            "ANEES (3 dof): mean".into(),
+            "epochs in band [%]".into(),
+            "above / below [%]".into(),
+            "ANIS: mean (dof)".into(),
+            "NIS epochs in band [%]".into(),
+        ],
+    );
+    let pct = |v: f64| Cell::number(100.0 * v, 0);
+    for r in rows {
+        let mut row = vec![
+            Cell::text(&r.method),
+            Cell::text(&r.trajectory),
+            Cell::text(if r.failed.is_empty() {
+                r.runs.to_string()
+            } else {
+                format!("{} ({} failed)", r.runs, r.failed.len())
+            }),
+            Cell::number(r.prmse_m, 2),
+        ];
+        match &r.nees {
+            Some(s) => {
+                row.push(Cell::number(s.mean, 2));
+                row.push(pct(s.inside));
+                row.push(Cell::text(format!(
+                    "{:.0} / {:.0}",
+                    100.0 * s.above,
+                    100.0 * s.below
+                )));
+            }
+            None => row.extend([Cell::text("-"), Cell::text("-"), Cell::text("-")]),
+        }
+        match &r.nis {
+            Some(s) => {
+                row.push(Cell::text(format!("{:.2} ({})", s.mean, s.dof)));
+                row.push(pct(s.inside));
+            }
+            None => row.extend([Cell::text("-"), Cell::text("-")]),
+        }
+        t.push_row(row);
+    }
+    let band = rows_band(mc);
+    Some(t
+        .with_note(format!("Bar-Shalom, Li and Kirubarajan (2001), section 5.4: the same trajectory simulated {} times (Monte Carlo runs {} to {}: each its own IMU errors, GT noise and environment), the NEES averaged over the runs at each reference epoch (ANEES), and the share of epochs after the first {} s at which the ANEES lies inside its two-sided {:.0} % chi-square band{band}. A consistent filter is inside at about 95 % of the epochs; above the band its covariance is too small, below too large. The networks are trained once on the study run's training trajectories.", mc.runs, mc.first_run, mc.first_run + mc.runs as u64 - 1, mc.settle_s, 100.0 * mc.probability))
+        .with_note("'all (pooled)': every trajectory's runs averaged together at matching times since the start, with the band of M T values. The NIS is averaged at the update epochs every run shares (an update rejected by a gate still counts)."))
+}
+
+/// The band of M runs' ANEES (3 dof), for the table's note.
+fn rows_band(mc: &MonteCarlo) -> String {
+    match baselines::ekf::mean_nees_interval(3, mc.runs, mc.probability) {
+        Ok((lo, hi)) => format!(" ({lo:.2} to {hi:.2} for 3 dof and {} runs)", mc.runs),
+        Err(_) => String::new(),
+    }
 }
 
 /// The verdict: per platform and protocol, the best floor and every method that beats it, by

@@ -1,0 +1,389 @@
+//! Part `consistency`: the Monte Carlo consistency test (`experiments::consistency`) of every
+//! filter of the profile's tables, on the robot's paper protocol and unseen paths (with and
+//! without vibration) and the AUV's Set-1.
+//!
+//! The networks are trained once, on the study run's training trajectories (the same
+//! trainings as the other parts); the test trajectories are simulated M times, as Monte Carlo
+//! runs `--run`, `--run` + 1, ... (each run its own IMU errors, GT noise and environment:
+//! water current and speed variation), and every filter runs on each. The test is of the
+//! filter given its network: the network's error on a run is part of what the filter's
+//! covariance has to account for.
+
+use super::common::{split_records, StudyContext};
+use super::protocols::{unseen_robot_records, VIB_ROBOT_GROUP, VIB_UNSEEN_GROUP};
+use crate::data::simulated::load_trajectories;
+use crate::experiments::consistency::{
+    common_epochs, pool, test_epochs, McConsistency, MonteCarlo, BAND_PROBABILITY, POOLED,
+};
+use crate::experiments::results::PartResults;
+use crate::experiments::study::Study;
+use crate::registry::{MethodContext, MethodInfo, Split};
+use crate::vocabulary::evaluation::Evaluation;
+use crate::vocabulary::record::TrajectoryRecord;
+use anyhow::{Context, Result};
+use rayon::prelude::*;
+use sim::datasets::Platform;
+use std::sync::Arc;
+use std::time::Instant;
+
+/// The networks a filter asked for in the first run, handed out again in the others (the
+/// same trained models, without the study's mutable cache, so runs go side by side).
+#[derive(Clone)]
+struct Frozen {
+    baselines: baselines::BaselinesConfig,
+    pidr_ekf: pidr::PidrEkfConfig,
+    networks: Vec<(pidr::ModelKind, Arc<pidr::TrainedModel>)>,
+    window: Option<Arc<pidr::window::WindowModel>>,
+}
+
+impl MethodContext for Frozen {
+    fn baselines(&self) -> &baselines::BaselinesConfig {
+        &self.baselines
+    }
+    fn pidr_ekf(&self) -> &pidr::PidrEkfConfig {
+        &self.pidr_ekf
+    }
+    fn network(&mut self, kind: pidr::ModelKind, _: &Split) -> Result<Arc<pidr::TrainedModel>> {
+        self.networks
+            .iter()
+            .find(|(k, _)| *k == kind)
+            .map(|(_, m)| m.clone())
+            .with_context(|| format!("no {kind:?} network trained in the first run"))
+    }
+    fn window(&mut self, _: &Split) -> Result<Arc<pidr::window::WindowModel>> {
+        self.window
+            .clone()
+            .context("no windowed network trained in the first run")
+    }
+}
+
+/// The study's context, keeping every model it hands out in `frozen`.
+struct Recording<'a, 'b> {
+    inner: &'a mut StudyContext<'b>,
+    frozen: &'a mut Frozen,
+}
+
+impl MethodContext for Recording<'_, '_> {
+    fn baselines(&self) -> &baselines::BaselinesConfig {
+        self.inner.baselines()
+    }
+    fn pidr_ekf(&self) -> &pidr::PidrEkfConfig {
+        self.inner.pidr_ekf()
+    }
+    fn network(&mut self, kind: pidr::ModelKind, split: &Split) -> Result<Arc<pidr::TrainedModel>> {
+        let m = self.inner.network(kind, split)?;
+        if !self.frozen.networks.iter().any(|(k, _)| *k == kind) {
+            self.frozen.networks.push((kind, m.clone()));
+        }
+        Ok(m)
+    }
+    fn window(&mut self, split: &Split) -> Result<Arc<pidr::window::WindowModel>> {
+        let m = self.inner.window(split)?;
+        self.frozen.window = Some(m.clone());
+        Ok(m)
+    }
+}
+
+/// One protocol: its name, dataset (for the trainings' labels), training records, and the
+/// test records of Monte Carlo run `run`.
+struct Protocol {
+    name: String,
+    dataset: String,
+    platform: Platform,
+    train: Vec<TrajectoryRecord>,
+    test: Box<dyn Fn(u64) -> Result<Vec<TrajectoryRecord>> + Sync>,
+}
+
+/// The test records `names` of built-in dataset `dataset` in run `run`, in that order.
+fn dataset_test(
+    dataset: String,
+    names: Vec<String>,
+) -> impl Fn(u64) -> Result<Vec<TrajectoryRecord>> + Sync {
+    move |run| {
+        let mut d = load_trajectories(&dataset, run, Some(&names))?;
+        names
+            .iter()
+            .map(|n| d.remove(n).with_context(|| format!("{dataset} has no {n}")))
+            .collect()
+    }
+}
+
+fn protocols(study: &mut Study) -> Result<Vec<Protocol>> {
+    let robot = study.profile.datasets.robot.clone();
+    let auv = study.profile.datasets.auv.clone();
+    let vib = sim::datasets::VIBRATION_SUFFIX;
+    let robot_vib = format!("rosbot{vib}");
+    let mut out = Vec::new();
+    let (_, rtrain, rtest) = split_records(study, &robot, 0)?;
+    let (_, vtrain, vtest) = split_records(study, &robot_vib, 0)?;
+    let (_, atrain, atest) = split_records(study, &auv, 0)?;
+    let names = |r: &[TrajectoryRecord]| r.iter().map(|r| r.name.clone()).collect::<Vec<_>>();
+    out.push(Protocol {
+        name: "robot: paper protocol (same motion, other IMU)".into(),
+        dataset: robot.clone(),
+        platform: Platform::Robot,
+        test: Box::new(dataset_test(robot.clone(), names(&rtest))),
+        train: rtrain.clone(),
+    });
+    out.push(Protocol {
+        name: "robot: unseen path".into(),
+        dataset: robot,
+        platform: Platform::Robot,
+        test: Box::new(|run| unseen_robot_records(run, "", "")),
+        train: rtrain,
+    });
+    out.push(Protocol {
+        name: VIB_ROBOT_GROUP.into(),
+        dataset: robot_vib.clone(),
+        platform: Platform::Robot,
+        test: Box::new(dataset_test(robot_vib.clone(), names(&vtest))),
+        train: vtrain.clone(),
+    });
+    out.push(Protocol {
+        name: VIB_UNSEEN_GROUP.into(),
+        dataset: robot_vib,
+        platform: Platform::Robot,
+        test: Box::new(move |run| unseen_robot_records(run, vib, " vibration")),
+        train: vtrain,
+    });
+    out.push(Protocol {
+        name: "AUV: paper split (unseen missions), Set-1".into(),
+        dataset: auv.clone(),
+        platform: Platform::Auv,
+        test: Box::new(dataset_test(auv, names(&atest))),
+        train: atrain,
+    });
+    Ok(out)
+}
+
+/// The filters of `platform`'s tables (methods with a covariance), in registry order.
+fn filters(study: &Study, platform: Platform) -> Vec<&'static MethodInfo> {
+    let registry = &study.profile.registry;
+    study
+        .profile
+        .methods(platform)
+        .iter()
+        .filter_map(|id| registry.get(id).ok()?.builtin)
+        .filter(|m| m.covariance)
+        .collect()
+}
+
+/// The Monte Carlo consistency test of every filter.
+///
+/// # Errors
+/// Simulation or training failures (a filter failing on a run is a failed run of its row).
+pub fn consistency(study: &mut Study) -> Result<PartResults> {
+    let start = Instant::now();
+    let settings = study.profile.consistency;
+    let mut part = super::common::new_part(
+        "consistency",
+        &format!(
+            "Filter consistency: the Monte Carlo test over {} runs",
+            settings.runs
+        ),
+        "rosbot, rosbot-vib, auv",
+    );
+    let mut rows = Vec::new();
+    for protocol in protocols(study)? {
+        let methods = filters(study, protocol.platform);
+        if methods.is_empty() {
+            continue;
+        }
+        eprintln!(
+            "consistency: {} ({} filters, {} runs)",
+            protocol.name,
+            methods.len(),
+            settings.runs
+        );
+        // the first run through the study's context: the networks are trained (or reused)
+        let first = (protocol.test)(study.run)?;
+        let mut frozen = Frozen {
+            baselines: study.profile.baselines,
+            pidr_ekf: study.profile.pidr_ekf,
+            networks: Vec::new(),
+            window: None,
+        };
+        let split = Split {
+            dataset: &protocol.dataset,
+            train: &protocol.train,
+            test: &first,
+        };
+        let mut first_cells = Vec::new();
+        {
+            let mut ctx = StudyContext::new(study, &mut part);
+            let mut rec = Recording {
+                inner: &mut ctx,
+                frozen: &mut frozen,
+            };
+            for m in &methods {
+                first_cells.push((m.run)(&mut rec, &split)?);
+            }
+        }
+        let others: Vec<Vec<Vec<Result<Evaluation>>>> = (1..settings.runs as u64)
+            .into_par_iter()
+            .map(|k| -> Result<Vec<Vec<Result<Evaluation>>>> {
+                let test = (protocol.test)(study.run + k)?;
+                let split = Split {
+                    dataset: &protocol.dataset,
+                    train: &protocol.train,
+                    test: &test,
+                };
+                let mut ctx = frozen.clone();
+                methods.iter().map(|m| (m.run)(&mut ctx, &split)).collect()
+            })
+            .collect::<Result<_>>()?;
+        for (mi, m) in methods.iter().enumerate() {
+            // runs[k][trajectory]
+            let runs: Vec<&Vec<Result<Evaluation>>> = std::iter::once(&first_cells[mi])
+                .chain(others.iter().map(|o| &o[mi]))
+                .collect();
+            rows.extend(rows_of(
+                &protocol.name,
+                m.display,
+                &first,
+                &runs,
+                study.run,
+                settings.settle_s,
+            ));
+        }
+    }
+    part.monte_carlo = Some(MonteCarlo {
+        runs: settings.runs,
+        first_run: study.run,
+        settle_s: settings.settle_s,
+        probability: BAND_PROBABILITY,
+        rows,
+    });
+    part.wall_s = start.elapsed().as_secs_f64();
+    Ok(part)
+}
+
+/// The rows of one filter on one protocol: one per trajectory, then the pooled one.
+fn rows_of(
+    protocol: &str,
+    method: &str,
+    first: &[TrajectoryRecord],
+    runs: &[&Vec<Result<Evaluation>>],
+    first_run: u64,
+    settle_s: f64,
+) -> Vec<McConsistency> {
+    let mut rows = Vec::new();
+    let mut pooled_nees = Vec::new();
+    let mut pooled_nis = Vec::new();
+    let mut nis_dof = None;
+    for (j, rec) in first.iter().enumerate() {
+        let t0 = rec.imu.first().map_or(0.0, |s| s.t);
+        let mut failed = Vec::new();
+        let mut ok: Vec<&Evaluation> = Vec::new();
+        for (k, cells) in runs.iter().enumerate() {
+            match cells.get(j) {
+                Some(Ok(e)) => ok.push(e),
+                Some(Err(e)) => {
+                    failed.push(format!("run {}: {}", first_run + k as u64, e.root_cause()))
+                }
+                None => failed.push(format!("run {}: no result", first_run + k as u64)),
+            }
+        }
+        let mut row = McConsistency {
+            protocol: protocol.into(),
+            method: method.into(),
+            trajectory: rec.name.clone(),
+            runs: ok.len(),
+            failed,
+            prmse_m: ok.iter().map(|e| e.prmse_m).sum::<f64>() / ok.len().max(1) as f64,
+            nees: None,
+            nis: None,
+            note: None,
+        };
+        let mut notes = Vec::new();
+        if ok.len() >= 2 {
+            let series = |f: &dyn Fn(&Evaluation) -> Vec<[f64; 2]>| -> Vec<Vec<[f64; 2]>> {
+                ok.iter().map(|e| f(e)).collect()
+            };
+            let nees = series(&|e| {
+                e.consistency
+                    .as_ref()
+                    .map(|c| c.nees_series.clone())
+                    .unwrap_or_default()
+            });
+            match common_epochs(&nees, t0).and_then(|e| {
+                let s = test_epochs(&e, 3, settle_s)?;
+                Ok((e, s))
+            }) {
+                Ok((e, s)) => {
+                    if ok.len() == runs.len() {
+                        pooled_nees.push(e);
+                    }
+                    row.nees = Some(s);
+                }
+                Err(e) => notes.push(format!("NEES: {e:#}")),
+            }
+            let dof = ok
+                .iter()
+                .find_map(|e| e.consistency.as_ref()?.nis.as_ref().map(|s| s.dof));
+            if let Some(dof) = dof {
+                nis_dof = Some(dof);
+                let nis = series(&|e| {
+                    e.consistency
+                        .as_ref()
+                        .map(|c| c.nis_series.clone())
+                        .unwrap_or_default()
+                });
+                match common_epochs(&nis, t0).and_then(|e| {
+                    let s = test_epochs(&e, dof, settle_s)?;
+                    Ok((e, s))
+                }) {
+                    Ok((e, s)) => {
+                        if ok.len() == runs.len() {
+                            pooled_nis.push(e);
+                        }
+                        row.nis = Some(s);
+                    }
+                    Err(e) => notes.push(format!("NIS: {e:#}")),
+                }
+            }
+        } else {
+            notes.push(format!(
+                "{} of {} runs succeeded: nothing to average",
+                ok.len(),
+                runs.len()
+            ));
+        }
+        row.note = (!notes.is_empty()).then(|| notes.join("; "));
+        rows.push(row);
+    }
+    if first.len() > 1 {
+        let per_traj: Vec<&McConsistency> = rows.iter().collect();
+        let mut row = McConsistency {
+            protocol: protocol.into(),
+            method: method.into(),
+            trajectory: POOLED.into(),
+            runs: runs.len(),
+            failed: Vec::new(),
+            prmse_m: per_traj.iter().map(|r| r.prmse_m).sum::<f64>() / per_traj.len() as f64,
+            nees: None,
+            nis: None,
+            note: None,
+        };
+        let mut notes = Vec::new();
+        if pooled_nees.len() == first.len() {
+            match pool(&pooled_nees, 1e-3).and_then(|p| test_epochs(&p, 3, settle_s)) {
+                Ok(s) => row.nees = Some(s),
+                Err(e) => notes.push(format!("NEES not pooled: {e:#}")),
+            }
+        } else {
+            notes.push("NEES not pooled: a trajectory had failed runs".into());
+        }
+        if let Some(dof) = nis_dof {
+            if pooled_nis.len() == first.len() {
+                match pool(&pooled_nis, 1e-3).and_then(|p| test_epochs(&p, dof, settle_s)) {
+                    Ok(s) => row.nis = Some(s),
+                    Err(e) => notes.push(format!("NIS not pooled: {e:#}")),
+                }
+            }
+        }
+        row.note = (!notes.is_empty()).then(|| notes.join("; "));
+        rows.push(row);
+    }
+    rows
+}
