@@ -164,3 +164,35 @@ fn ekf_nhc_nees_is_consistent_and_error_is_far_below_ins() {
         "EKF {ekf_rms} m vs INS {ins_rms} m"
     );
 }
+
+/// An IMU cannot tell rest from constant velocity: on the rectangle's first straight side
+/// (2 s at rest, 3 s pulling away, then 0.13 m/s straight ahead for about 30 s) its windows
+/// are as quiet as at rest. The stop detector must not take the straight side for a stop (it
+/// did, before a stop needed the filter's speed to be confidently low: EKF-NHC then held the
+/// robot still, PRMSE 5-7 m on R5 and R6).
+#[test]
+fn a_straight_leg_at_constant_speed_is_not_a_stop() {
+    let mut spec = datasets::scenario_spec("rosbot-rect").unwrap();
+    spec.duration_s = Some(30.0);
+    let mut imu = spec.imus[0].clone();
+    imu.name = "dot".into();
+    imu.lever_arm_m = [0.0; 3];
+    imu.preset = Some("xsens-dot".into());
+    imu.errors = None;
+    spec.imus = vec![imu];
+    let scenario = sim::Scenario::from_spec(&spec, "straight leg test").unwrap();
+    for run in 0..3 {
+        let out = sim::simulate_streams(&scenario, run, sim::ImuStreams::Rates).unwrap();
+        let imu = &out.imus[0].rates;
+        let mut ekf = EkfNhc::new(EkfNhcParams::default());
+        ekf.navigate(imu, &out.gt[0]).unwrap();
+        let rate = 1.0 / (imu[1].t - imu[0].t);
+        // at most the 2 s at rest
+        let at_rest = (2.0 * rate).round() as usize;
+        assert!(
+            ekf.stats().stop_epochs <= at_rest,
+            "run {run}: {:?} (at rest: {at_rest} epochs)",
+            ekf.stats()
+        );
+    }
+}

@@ -261,14 +261,18 @@ fn r_from_training_recovers_the_fake_network_variance() {
             "component {i}: {ratio} not in {lo}..{hi}"
         );
     }
-    // R is the inflated mean square (default inflation 4), overrides used as given
+    // R is the mean square (default inflation 1) times the correlation factor of updates
+    // at the GT interval, overrides used as given
     let config = PidrEkfConfig::from_toml_str(
         "[filter]\nmechanization = \"flat\"\n[r_override]\nvelocity_sigma_mps = [0.1, 0.2, 0.3]",
     )
     .unwrap();
-    let r = noise.r_diagonal(&config);
+    let dt = noise.gt_interval_s.unwrap();
+    let r = noise.r_diagonal(&config, dt);
     for i in [0, 1, 2, 6, 7, 8] {
-        assert!((r[i] - 4.0 * noise.mean_square[i]).abs() < 1e-15 * r[i].max(1.0));
+        let want = noise.mean_square[i] * noise.correlation_factor(i, dt);
+        assert!(noise.correlation_factor(i, dt) >= 1.0);
+        assert!((r[i] - want).abs() < 1e-15 * r[i].max(1.0));
     }
     assert_eq!(
         [r[3], r[4], r[5]],
@@ -492,9 +496,11 @@ fn tiny_trained_model_runs_end_to_end_with_r_from_training() {
     assert!((nav.update_interval_s() - GT_INTERVAL_S).abs() < 1e-9);
     let noise = nav.noise().clone();
     let r = nav.r_diagonal();
-    // R = max(inflation * mean square, floor^2) with the default inflation 4
+    // R = max(inflation * mean square * correlation factor, floor^2), default inflation 1
+    let dt = nav.update_interval_s();
     for (i, (r, ms)) in r.iter().zip(&noise.mean_square).enumerate() {
-        assert_eq!(*r, (4.0 * ms).max(MIN_SIGMA[i].powi(2)), "component {i}");
+        let want = (ms * noise.correlation_factor(i, dt)).max(MIN_SIGMA[i].powi(2));
+        assert_eq!(*r, want, "component {i}");
     }
     let initial = test.gt[0];
     let poses = nav.navigate(&test.imu, &initial).unwrap();

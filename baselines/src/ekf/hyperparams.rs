@@ -463,12 +463,13 @@ pub struct ZuptSpec {
     /// Largest norm of the window-mean angular rate minus the expected rate at rest (Earth rate
     /// for the full mechanization, plus the bias estimate) [rad/s].
     pub max_rate_residual_rad_per_s: f64,
-    /// Largest speed of the filter's estimate at which a stop may start [m/s]. An IMU cannot
+    /// Largest speed of the filter's estimate at which a stop may start [m/s]; the filter's
+    /// 1-sigma velocity uncertainty must also be below half of it. An IMU cannot
     /// tell rest from motion at constant velocity (on a straight leg its windows are as quiet
     /// as at rest, and the specific force is the gravity reaction alone), but a vehicle that
     /// stops has decelerated first, and the filter has integrated that deceleration; without
     /// this test a robot driving a straight leg at 0.13 m/s was stopped by the filter within
-    /// seconds (docs/methods.md, EKF-NHC). The default is below the slowest cruise speed of
+    /// seconds (docs/physics.md section 5). The default is below the slowest cruise speed of
     /// the platforms the suite simulates (the robot's 0.11 m/s).
     pub max_start_speed_mps: f64,
     /// Length of the short window whose mean ends a stop when it leaves the stop's

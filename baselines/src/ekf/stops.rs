@@ -7,7 +7,9 @@
 //! filter's C_b^n and bias estimate, r = mean f - (C_n^b u + b_a) has, to first order,
 //! r = -C_n^b [u x] psi - delta b_a + noise, so its covariance is S = J P J^T + (N_a^2 f_s / n) I
 //! and the test is r^T S^-1 r below the chi-square(3) quantile of `start_probability`; and the
-//! filter's speed estimate is below `max_start_speed_mps` (an IMU alone cannot tell rest from
+//! filter's speed estimate is below `max_start_speed_mps` with a 1-sigma velocity uncertainty
+//! (the root of the trace of its velocity covariance) below half of it, so that the filter can
+//! tell rest from that speed (an IMU alone cannot tell rest from
 //! motion at constant velocity, whose windows are as quiet and whose specific force is the
 //! same gravity reaction; a vehicle that stops has decelerated first, and the filter has
 //! integrated the deceleration into its velocity). Those

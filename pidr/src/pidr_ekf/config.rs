@@ -4,7 +4,7 @@
 //! ```toml
 //! [pidr-ekf]
 //! update_rate_hz = 5.0        # optional; default: the GT rate of the training data
-//! r_inflation = 4.0           # variance factor on the training-derived R (>= 1)
+//! r_inflation = 1.0           # variance factor on the training-derived R (>= 1)
 //! use_position = true         # which PiDR outputs are measurements (at least one)
 //! use_velocity = true
 //! use_attitude = true
@@ -25,12 +25,15 @@ use serde::{Deserialize, Serialize};
 
 /// Section name used in error messages and field paths.
 pub const SECTION: &str = "pidr-ekf";
-/// Default inflation of the training-derived measurement variances. A network's error on its
-/// own training data underestimates its error on unseen data, and its outputs share the IMU
-/// data with the filter's process (docs/physics.md section 5); the paper inflates R
-/// "conservatively" without a number, so 4 (twice the standard deviation) is this crate's
-/// choice.
-pub const DEFAULT_R_INFLATION: f64 = 4.0;
+/// Default inflation of the training-derived measurement variances: none. The time
+/// correlation of the network's errors, which a white-noise R ignores, is measured on the
+/// training data and applied as its own factor (`noise`, module doc: R times
+/// max(1, T_int / dt_u)); until that was measured, this factor was 4 with no source (the
+/// paper inflates R "conservatively" without a number). What is left unmodelled is the gap
+/// between the network's error on its training data and on a path it never saw: the Monte
+/// Carlo consistency test of `reproduce` shows it on the unseen paths (docs/physics.md
+/// section 5).
+pub const DEFAULT_R_INFLATION: f64 = 1.0;
 /// Largest accepted R inflation factor.
 pub const MAX_R_INFLATION: f64 = 1e6;
 /// Largest accepted update rate \[Hz\] (above every IMU rate in use; a rate above the IMU's
@@ -307,9 +310,9 @@ mod tests {
 
     #[test]
     fn documented_defaults_are_the_codes() {
-        // the R row of the table in `pidr_ekf`'s module doc says "= 4 in variance"; this
-        // module's TOML block shows r_inflation = 4.0 and all three measurement blocks on
-        assert_eq!(DEFAULT_R_INFLATION, 4.0);
+        // the R row of the table in `pidr_ekf`'s module doc says "= 1"; this module's TOML
+        // block shows r_inflation = 1.0 and all three measurement blocks on
+        assert_eq!(DEFAULT_R_INFLATION, 1.0);
         let d = PidrEkfSpec::default();
         assert_eq!(d.r_inflation, DEFAULT_R_INFLATION);
         assert!(d.use_position && d.use_velocity && d.use_attitude);

@@ -11,7 +11,7 @@
 //! | z | the network's pose at the update epoch: position NED, velocity NED, roll/pitch/yaw |
 //! | H | [I 0 0 0 0; 0 I 0 0 0; 0 0 H_eta 0 0], H_eta the paper's map from the attitude misalignment psi to Euler-angle errors ([`baselines::ekf::h_eta`]); rows of unused blocks are dropped ([`measurement`]) |
 //! | innovation | predicted minus measured, Euler differences (yaw in particular) wrapped to (-pi, pi] |
-//! | R | diagonal, from the network's error on its **training** data times an inflation factor (default [`config::DEFAULT_R_INFLATION`] = 4 in variance), or per-quantity overrides ([`noise`]) |
+//! | R | diagonal, from the network's error on its **training** data (mean square) times the factor max(1, T_int / dt_u) of its time correlation, both measured on the training data, times an inflation factor (default [`config::DEFAULT_R_INFLATION`] = 1), or per-quantity overrides ([`noise`]) |
 //! | update rate | `update_rate_hz`, default the GT rate of the training data (5 Hz robot, 1 Hz AUV) |
 //! | output | one pose per IMU epoch (the filter estimate after any update at that epoch) |
 //!

@@ -148,7 +148,7 @@ impl<S: MeasurementSource> PidrEkf<S> {
             }
         };
         Ok(Self {
-            r_diagonal: noise.r_diagonal(&config),
+            r_diagonal: noise.r_diagonal(&config, update_interval_s),
             source,
             config,
             noise,

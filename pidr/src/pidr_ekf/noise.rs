@@ -11,6 +11,20 @@
 //! vertical outputs of a planar network on planar GT).
 //!
 //! The GT is itself noisy, so the training error includes the GT noise (conservative).
+//!
+//! **Time correlation.** A network's errors at neighbouring epochs are nearly the same (its
+//! output is a smooth function of its inputs), while the Kalman update treats each
+//! measurement's error as independent of the last: fused at every GT epoch, a persistent error
+//! would be averaged as if it were white noise, and P would shrink far below the real error.
+//! The calibration therefore also measures, per component, the integrated autocorrelation time
+//! of the training error, T_int = dt (1 + 2 sum_{L >= 1} rho(L)), with rho(L) the error's
+//! autocorrelation at a lag of L GT intervals dt, pooled over the training trajectories and
+//! summed while it stays positive (the initial positive sequence; Geyer, *Practical Markov
+//! chain Monte Carlo*, Statistical Science 7, 1992). Measurements fused every dt_u then carry
+//! about dt_u / T_int independent pieces of information each, so R_ii is multiplied by
+//! max(1, T_int / dt_u): the variance of an average of correlated errors (Bar-Shalom, Li and
+//! Kirubarajan, 2001, section 8.2 on coloured measurement noise, the equivalent white noise
+//! over the correlation time).
 
 use super::config::PidrEkfConfig;
 use super::MeasurementSource;
@@ -46,6 +60,10 @@ pub struct MeasurementNoise {
     pub gt_interval_s: Option<f64>,
     /// Number of GT epochs the statistics come from.
     pub samples: usize,
+    /// Integrated autocorrelation time of each component's error on the training data \[s\]
+    /// (module doc); absent in files written before it was measured (no factor then).
+    #[serde(default)]
+    pub correlation_time_s: Option<[f64; 9]>,
 }
 
 impl MeasurementNoise {
@@ -58,6 +76,7 @@ impl MeasurementNoise {
             mean_square: sigma.map(|s| s * s),
             gt_interval_s,
             samples: 0,
+            correlation_time_s: None,
         }
     }
 
@@ -66,17 +85,31 @@ impl MeasurementNoise {
         std::array::from_fn(|i| (self.mean_square[i] - self.mean[i].powi(2)).max(0.0).sqrt())
     }
 
-    /// The diagonal of R for `config`: inflation times the mean square, or the override
-    /// squared, floored at [`MIN_SIGMA`] squared.
-    pub fn r_diagonal(&self, config: &PidrEkfConfig) -> [f64; 9] {
+    /// The diagonal of R for `config` and updates every `update_interval_s`: inflation times
+    /// the mean square times the correlation factor max(1, T_int / dt_u) (module doc), or the
+    /// override squared, floored at [`MIN_SIGMA`] squared.
+    pub fn r_diagonal(&self, config: &PidrEkfConfig, update_interval_s: f64) -> [f64; 9] {
         let over = config.r_override().sigmas();
         std::array::from_fn(|i| {
             let v = match over[i] {
                 Some(s) => s * s,
-                None => config.r_inflation() * self.mean_square[i],
+                None => {
+                    config.r_inflation()
+                        * self.mean_square[i]
+                        * self.correlation_factor(i, update_interval_s)
+                }
             };
             v.max(MIN_SIGMA[i] * MIN_SIGMA[i])
         })
+    }
+
+    /// max(1, T_int / dt_u) of component `i` for updates every `update_interval_s` (1 without
+    /// a measured correlation time).
+    pub fn correlation_factor(&self, i: usize, update_interval_s: f64) -> f64 {
+        match self.correlation_time_s {
+            Some(c) if update_interval_s > 0.0 => (c[i] / update_interval_s).max(1.0),
+            _ => 1.0,
+        }
     }
 
     /// Checks the format tag and that every statistic is finite (mean squares >= 0, the GT
@@ -105,6 +138,15 @@ impl MeasurementNoise {
         if let Some(dt) = self.gt_interval_s {
             if !(dt.is_finite() && dt > 0.0) {
                 return Err(bad(format!("gt_interval_s = {dt} (need > 0)")));
+            }
+        }
+        if let Some(c) = self.correlation_time_s {
+            for (name, v) in COMPONENTS.iter().zip(c) {
+                if !(v.is_finite() && v >= 0.0) {
+                    return Err(bad(format!(
+                        "{name}: correlation time {v} s (need finite, >= 0)"
+                    )));
+                }
             }
         }
         Ok(())
@@ -144,6 +186,38 @@ impl MeasurementNoise {
     }
 }
 
+/// 1 + 2 sum_{L >= 1} rho(L) of component `i` of the error series (one per trajectory,
+/// centred on `mean`), rho pooled over the trajectories and summed while it stays positive
+/// and fewer than a quarter of the longest series' epochs apart; 1 for a constant error.
+fn integrated_correlation(series: &[Vec<[f64; 9]>], i: usize, mean: f64) -> f64 {
+    let c = |lag: usize| -> f64 {
+        series
+            .iter()
+            .filter(|s| s.len() > lag)
+            .map(|s| {
+                s.iter()
+                    .zip(&s[lag..])
+                    .map(|(a, b)| (a[i] - mean) * (b[i] - mean))
+                    .sum::<f64>()
+            })
+            .sum()
+    };
+    let c0 = c(0);
+    if !(c0 > 0.0) {
+        return 1.0;
+    }
+    let longest = series.iter().map(Vec::len).max().unwrap_or(0);
+    let mut tau = 1.0;
+    for lag in 1..(longest / 4).max(1) {
+        let rho = c(lag) / c0;
+        if !(rho > 0.0) {
+            break;
+        }
+        tau += 2.0 * rho;
+    }
+    tau
+}
+
 /// The measurement-noise statistics of `source` (a trained model, or any other source) on
 /// training data: its error against the GT at every GT epoch (see the module doc).
 ///
@@ -158,6 +232,7 @@ pub fn measurement_noise_from_training<S: MeasurementSource + ?Sized>(
     let mut sum_sq = [0.0; 9];
     let mut n = 0usize;
     let mut intervals = Vec::new();
+    let mut series: Vec<Vec<[f64; 9]>> = Vec::new();
     for data in training {
         let idx = data.gt_imu_indices()?;
         if idx.is_empty() {
@@ -165,8 +240,10 @@ pub fn measurement_noise_from_training<S: MeasurementSource + ?Sized>(
         }
         let out = source.measure(&data.imu)?;
         super::check_measurements(&out, &data.imu, &data.name)?;
+        let mut errors = Vec::with_capacity(idx.len());
         for (g, &k) in data.gt.iter().zip(&idx) {
             let e = error_components(&out[k], g);
+            errors.push(e);
             for ((s, q), x) in sum.iter_mut().zip(&mut sum_sq).zip(e) {
                 *s += x;
                 *q += x * x;
@@ -174,6 +251,7 @@ pub fn measurement_noise_from_training<S: MeasurementSource + ?Sized>(
             n += 1;
         }
         intervals.extend(data.gt.windows(2).map(|w| w[1].t - w[0].t));
+        series.push(errors);
     }
     if n == 0 {
         return Err(Error::InvalidData {
@@ -182,12 +260,16 @@ pub fn measurement_noise_from_training<S: MeasurementSource + ?Sized>(
         });
     }
     intervals.sort_by(f64::total_cmp);
+    let mean = sum.map(|s| s / n as f64);
+    let gt_interval_s = intervals.get(intervals.len() / 2).copied();
     let noise = MeasurementNoise {
         format: NOISE_FORMAT.into(),
-        mean: sum.map(|s| s / n as f64),
+        mean,
         mean_square: sum_sq.map(|s| s / n as f64),
-        gt_interval_s: intervals.get(intervals.len() / 2).copied(),
+        gt_interval_s,
         samples: n,
+        correlation_time_s: gt_interval_s
+            .map(|dt| std::array::from_fn(|i| dt * integrated_correlation(&series, i, mean[i]))),
     };
     noise.check()?;
     Ok(noise)
@@ -199,4 +281,55 @@ pub fn error_components(out: &nav::PoseSample, gt: &nav::PoseSample) -> [f64; 9]
     let dv = (out.v_n - gt.v_n).vector();
     let de = out.euler().wrapped_difference(&gt.euler());
     [dp.x, dp.y, dp.z, dv.x, dv.y, dv.z, de[0], de[1], de[2]]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+    use rand_distr::{Distribution, StandardNormal};
+
+    /// AR(1) series e_k = a e_{k-1} + w_k in component 0, white noise in component 1.
+    fn series(a: f64, n: usize, runs: usize) -> Vec<Vec<[f64; 9]>> {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        (0..runs)
+            .map(|_| {
+                let mut e = 0.0;
+                (0..n)
+                    .map(|_| {
+                        let w: f64 = StandardNormal.sample(&mut rng);
+                        e = a * e + w;
+                        let mut v = [0.0; 9];
+                        v[0] = e;
+                        v[1] = StandardNormal.sample(&mut rng);
+                        v
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_integrated_correlation_of_an_ar1_error_is_its_closed_form() {
+        // 1 + 2 sum a^L = (1 + a) / (1 - a): 19 for a = 0.9, 1 for white noise
+        let s = series(0.9, 4000, 4);
+        let tau = integrated_correlation(&s, 0, 0.0);
+        assert!((tau - 19.0).abs() < 3.0, "{tau}");
+        let white = integrated_correlation(&s, 1, 0.0);
+        assert!((white - 1.0).abs() < 0.1, "{white}");
+        // a constant error has no spread about its mean: no factor
+        assert_eq!(integrated_correlation(&[vec![[2.0; 9]; 50]], 0, 2.0), 1.0);
+    }
+
+    #[test]
+    fn the_correlation_factor_counts_independent_updates() {
+        let mut n = MeasurementNoise::from_sigmas([1.0; 9], Some(0.2));
+        assert_eq!(n.correlation_factor(0, 0.2), 1.0);
+        n.correlation_time_s = Some([4.0; 9]);
+        assert_eq!(n.correlation_factor(0, 0.2), 20.0);
+        // updates sparser than the correlation time are independent
+        assert_eq!(n.correlation_factor(0, 10.0), 1.0);
+        n.correlation_time_s = Some([f64::NAN; 9]);
+        assert!(n.check().is_err());
+    }
 }
