@@ -6,7 +6,7 @@
 //! | [`profile`] | quick / paper profiles (data files) |
 //! | [`reference`](mod@reference) | unaided-INS drift reference curves (linear covariance analysis along the true path) |
 //! | [`study`] | shared context: datasets and trained models, computed once |
-//! | [`parts`] | the five parts: rosbot, auv, crossval, ablation, protocols; and the benchmark of a dataset folder |
+//! | [`parts`] | the six parts: rosbot, auv, crossval, ablation, protocols, consistency; and the benchmark of a dataset folder |
 //! | [`results`] | the stored results (`results/study.json`) |
 //! | [`paper`] | the paper's published numbers |
 //! | [`render`] | tables, figures and the report from stored results |

@@ -1,4 +1,4 @@
-//! The five parts of the study, and the benchmark of a dataset folder. Each returns plain
+//! The six parts of the study, and the benchmark of a dataset folder. Each returns plain
 //! [`PartResults`](crate::experiments::results::PartResults); a method that cannot run on a
 //! trajectory (MoRPI finding no periodic peaks on an AUV mission, say) becomes a note, not a
 //! failure of the study.
