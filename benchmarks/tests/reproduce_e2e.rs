@@ -53,7 +53,15 @@ fn reproduce_on_a_reduced_profile_writes_every_table_figure_and_the_html() {
     };
     reproduce::run(args()).unwrap();
 
-    for t in ["rosbot", "auv", "crossval", "ablation", "protocols"] {
+    for t in [
+        "rosbot",
+        "auv",
+        "crossval",
+        "ablation",
+        "protocols",
+        "consistency-robot-paper-protocol-same-motion-other-imu",
+        "consistency-auv-paper-split-unseen-missions-set-1",
+    ] {
         let md = fs::read_to_string(out.join("tables").join(format!("{t}.md"))).unwrap();
         assert!(
             markdown_table_is_rectangular(&md),
@@ -133,6 +141,7 @@ fn reproduce_on_a_reduced_profile_writes_every_table_figure_and_the_html() {
         "auv-t11-ate.png",
         "rosbot-prmse-bars.png",
         "ablation-loss.png",
+        "consistency-0-robot-paper-protocol-same-motion-other-imu.png",
     ] {
         assert!(
             out.join("figures").join(needed).is_file(),

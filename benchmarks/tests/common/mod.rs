@@ -20,6 +20,8 @@ hidden_width = 16
 [window]
 epochs = 2
 hidden_width = 16
+[consistency]
+runs = 3
 "#;
 
 /// Runs `pidr-bench` with `args`: whether it succeeded, and its stderr.

@@ -203,14 +203,14 @@ fn integrated_correlation(series: &[Vec<[f64; 9]>], i: usize, mean: f64) -> f64 
             .sum()
     };
     let c0 = c(0);
-    if !(c0 > 0.0) {
+    if c0.is_nan() || c0 <= 0.0 {
         return 1.0;
     }
     let longest = series.iter().map(Vec::len).max().unwrap_or(0);
     let mut tau = 1.0;
     for lag in 1..(longest / 4).max(1) {
         let rho = c(lag) / c0;
-        if !(rho > 0.0) {
+        if rho.is_nan() || rho <= 0.0 {
             break;
         }
         tau += 2.0 * rho;
