@@ -271,7 +271,7 @@ pub enum Part {
     Ablation,
     /// Paper protocol vs unseen-path protocol, and the dataset variants.
     Protocols,
-    /// The Monte Carlo consistency test of every filter (the profile's [consistency] runs).
+    /// The Monte Carlo consistency test of every filter (the runs of the profile's `[consistency]`).
     Consistency,
 }
 
