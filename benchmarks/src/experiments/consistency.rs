@@ -225,10 +225,11 @@ mod tests {
         assert_eq!(s.epochs, 1990);
         assert!((s.inside - 0.95).abs() < 0.02, "{}", s.inside);
         assert!((s.mean - 3.0).abs() < 0.05, "{}", s.mean);
-        // chi2(60) / 20: [2.04, 4.15]
+        // chi2(60) / 20: [40.48, 83.30] / 20 (standard tables)
         assert!(
-            (s.lo - 2.04).abs() < 0.01 && (s.hi - 4.149).abs() < 0.01,
-            "{s:?}"
+            (s.lo - 2.024).abs() < 0.002 && (s.hi - 4.165).abs() < 0.002,
+            "{:?}",
+            (s.lo, s.hi)
         );
     }
 
