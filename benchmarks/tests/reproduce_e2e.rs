@@ -185,7 +185,7 @@ fn reproduce_on_a_reduced_profile_writes_every_table_figure_and_the_html() {
     let manifest: serde_json::Value =
         serde_json::from_str(&fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
     assert_eq!(manifest["seed"], 1);
-    assert_eq!(manifest["parts"].as_array().unwrap().len(), 5);
+    assert_eq!(manifest["parts"].as_array().unwrap().len(), 6);
 
     // re-render from stored results without recomputing
     let again = dir.path().join("again");
