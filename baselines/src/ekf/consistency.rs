@@ -80,9 +80,10 @@ pub fn mean_nees_interval(dim: usize, runs: usize, probability: f64) -> Result<(
 /// The mean of a sequence of NEES or NIS values with its chi-square interval and a verdict.
 ///
 /// The interval treats the `count` values as independent (count times the mean is then
-/// chi-square with count * dof degrees of freedom). Along one run the errors are correlated in
-/// time, so the true interval is wider than this one: read the factor `mean / dof` first, and
-/// the interval as a guide.
+/// chi-square with count * dof degrees of freedom). That holds for the NIS of a consistent
+/// filter, whose innovations are white (the time-average NIS test, Bar-Shalom et al. 2001,
+/// section 5.4), but not for the NEES along one run, whose errors are correlated in time: test
+/// the NEES over independent runs instead (`mean_nees_interval`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ConsistencySummary {
     /// Degrees of freedom of one value.

@@ -2,8 +2,7 @@
 //! paper's trajectories (one IMU of one scenario each), with sparse noisy GT for training and
 //! initialisation and the noise-free truth at the GT epochs for evaluation.
 
-use crate::vocabulary::record::GtNoise;
-use crate::vocabulary::record::{plane_of, truth_at_epochs, TrajectoryRecord};
+use crate::vocabulary::record::{plane_of, truth_at_epochs, GtNoise, TrajectoryRecord};
 use anyhow::{Context, Result};
 use baselines::metrics::{polyline_length, ErrorPlane};
 use rayon::prelude::*;

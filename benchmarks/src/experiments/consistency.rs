@@ -61,18 +61,18 @@ impl McSeries {
 ///
 /// # Errors
 /// No runs, or no epoch common to all runs.
-pub fn common_epochs(runs: &[Vec<[f64; 2]>], t0: f64) -> Result<Vec<(f64, Vec<f64>)>> {
+pub fn common_epochs<S: AsRef<[[f64; 2]]>>(runs: &[S], t0: f64) -> Result<Vec<(f64, Vec<f64>)>> {
     ensure!(!runs.is_empty(), "no runs to average");
     let key = |t: f64| (t * 1e6).round() as i64;
-    let mut common: Vec<(i64, f64)> = runs[0].iter().map(|p| (key(p[0]), p[0])).collect();
+    let mut common: Vec<(i64, f64)> = runs[0].as_ref().iter().map(|p| (key(p[0]), p[0])).collect();
     for r in &runs[1..] {
-        let keys: std::collections::BTreeSet<i64> = r.iter().map(|p| key(p[0])).collect();
+        let keys: std::collections::BTreeSet<i64> = r.as_ref().iter().map(|p| key(p[0])).collect();
         common.retain(|(k, _)| keys.contains(k));
     }
     ensure!(!common.is_empty(), "the runs share no epoch");
     let maps: Vec<std::collections::BTreeMap<i64, f64>> = runs
         .iter()
-        .map(|r| r.iter().map(|p| (key(p[0]), p[1])).collect())
+        .map(|r| r.as_ref().iter().map(|p| (key(p[0]), p[1])).collect())
         .collect();
     Ok(common
         .iter()
@@ -125,7 +125,12 @@ pub fn test_epochs(epochs: &[(f64, Vec<f64>)], dof: usize, settle_s: f64) -> Res
 ///
 /// # Errors
 /// As [`common_epochs`] and [`test_epochs`].
-pub fn test_runs(runs: &[Vec<[f64; 2]>], t0: f64, dof: usize, settle_s: f64) -> Result<McSeries> {
+pub fn test_runs<S: AsRef<[[f64; 2]]>>(
+    runs: &[S],
+    t0: f64,
+    dof: usize,
+    settle_s: f64,
+) -> Result<McSeries> {
     test_epochs(&common_epochs(runs, t0)?, dof, settle_s)
 }
 
@@ -250,7 +255,7 @@ mod tests {
         assert!(e
             .iter()
             .all(|(t, v)| v.len() == 3 && (*t - 7.0).abs() > 1e-9));
-        assert!(common_epochs(&[], 0.0).is_err());
+        assert!(common_epochs::<Vec<[f64; 2]>>(&[], 0.0).is_err());
     }
 
     #[test]

@@ -4,7 +4,7 @@
 //! reference epoch, NIS of its NHC updates). Nothing is fitted; `--config` is a baselines config
 //! (its `[ekf-nhc]` table).
 
-use super::shared::{baseline_config, navigate_baseline};
+use super::shared::{baseline_config, from_reference, navigate_baseline};
 use crate::vocabulary::evaluation::{score, Evaluation, FilterConsistency, NeesAtReference};
 use crate::vocabulary::method::{Cells, Fit, Kind, MethodContext, MethodInfo, Split};
 use crate::vocabulary::names;
@@ -48,24 +48,6 @@ pub fn ekf_nhc_params(
         None => p.filter(),
     };
     Ok(p.with_filter(from_reference(filter, rec)?))
-}
-
-/// `filter` started no more certain than the record's first GT sample: its initial sigmas
-/// at least the GT's noise where the dataset states it (`TrajectoryRecord::gt_noise`).
-///
-/// # Errors
-/// A noise figure that is not finite and >= 0.
-pub fn from_reference(
-    filter: baselines::ekf::FilterParams,
-    rec: &TrajectoryRecord,
-) -> Result<baselines::ekf::FilterParams> {
-    Ok(match rec.gt_noise {
-        Some(n) => {
-            let (position, velocity, tilt, yaw) = n.largest();
-            filter.with_initial_at_least(position, velocity, tilt, yaw)?
-        }
-        None => filter,
-    })
 }
 
 /// Runs EKF-NHC on a record, scores it, and measures its consistency: position NEES against

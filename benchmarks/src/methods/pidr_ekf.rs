@@ -5,8 +5,8 @@
 //! row uses), its `navigate` and its configuration text; `train` trains its PiDR network
 //! ([`super::networks::train_network`]).
 
-use super::ekf_nhc::from_reference;
 use super::networks::{model_dir, train_network};
+use super::shared::from_reference;
 use crate::vocabulary::evaluation::{score, Evaluation, FilterConsistency, NeesAtReference};
 use crate::vocabulary::method::{
     Cells, Fit, Kind, MethodContext, MethodInfo, NavigateInput, Split,

@@ -1,10 +1,12 @@
 //! What the method families share: the `--model` and `--config` of `navigate` (the model
 //! directory a method needs, refusing one fitted for another method; a baselines config), a
 //! baseline without fitted parameters on every test record or on one IMU file, and the
-//! `--show-config` texts of the baselines and of a method without settings.
+//! `--show-config` texts of the baselines and of a method without settings, and a filter's initial
+//! sigmas floored at the noise of the GT sample it starts from.
 
 use crate::vocabulary::evaluation::run_navigator;
 use crate::vocabulary::method::{Cells, MethodContext, NavigateInput, Split};
+use crate::vocabulary::record::TrajectoryRecord;
 use anyhow::{Context, Result};
 use baselines::{BaselinesConfig, Method};
 use nav::Navigator;
@@ -119,4 +121,22 @@ pub fn baseline_config(id: &str) -> Result<String> {
         "# {id}: every key with its default (a baselines config; other methods' tables may sit beside it)\n{}",
         toml::to_string(&table)?
     ))
+}
+
+/// `filter` started no more certain than the record's first GT sample: its initial sigmas
+/// at least the GT's noise where the dataset states it (`TrajectoryRecord::gt_noise`).
+///
+/// # Errors
+/// A noise figure that is not finite and >= 0.
+pub fn from_reference(
+    filter: baselines::ekf::FilterParams,
+    rec: &TrajectoryRecord,
+) -> Result<baselines::ekf::FilterParams> {
+    Ok(match rec.gt_noise {
+        Some(n) => {
+            let (position, velocity, tilt, yaw) = n.largest();
+            filter.with_initial_at_least(position, velocity, tilt, yaw)?
+        }
+        None => filter,
+    })
 }

@@ -92,7 +92,13 @@ pub fn run_window_ekf(
     let mut e = score(names::WINDOW_EKF, rec, &est)?;
     let nis = f
         .last_run()
-        .map(|r| r.nis_t.iter().zip(&r.nis).map(|(t, v)| [*t, *v]).collect())
+        .map(|r| {
+            r.estimates
+                .iter()
+                .zip(&r.nis)
+                .map(|(e, v)| [e.t, *v])
+                .collect()
+        })
         .unwrap_or_default();
     e.consistency = Some(FilterConsistency::of(nees.series, nis, 3)?);
     Ok(e)

@@ -109,10 +109,10 @@ pub fn run_window_nhc(
     let nis = f
         .last_run()
         .map(|r| {
-            r.speed_nis_t
+            r.estimates
                 .iter()
                 .zip(&r.speed_nis)
-                .map(|(t, v)| [*t, *v])
+                .map(|(e, v)| [e.t, *v])
                 .collect()
         })
         .unwrap_or_default();

@@ -24,10 +24,9 @@ pub const NAME: &str = "pidr-window-ekf";
 pub struct WindowRun {
     /// The network's estimates used, in time order.
     pub estimates: Vec<VelocityEstimate>,
-    /// NIS of every velocity update (3 degrees of freedom each).
+    /// NIS of every velocity update (3 degrees of freedom each): `nis[i]` is the update by
+    /// `estimates[i]` (at its time `t`).
     pub nis: Vec<f64>,
-    /// The times \[s\] of those updates.
-    pub nis_t: Vec<f64>,
 }
 
 /// The windowed network fused in the error-state EKF.
@@ -86,7 +85,6 @@ impl WindowEkf {
         let mut run = WindowRun {
             estimates: estimates.clone(),
             nis: Vec::with_capacity(estimates.len()),
-            nis_t: Vec::with_capacity(estimates.len()),
         };
         let mut next = estimates.iter().peekable();
         for k in 1..imu.len() {
@@ -101,7 +99,6 @@ impl WindowEkf {
                     .update(&z, None)
                     .map_err(super::super::pidr_ekf::from_baselines)?;
                 run.nis.push(outcome.nis);
-                run.nis_t.push(imu[k].t);
                 if let Some(nhc) = &self.nhc {
                     ekf.update(nhc, None)
                         .map_err(super::super::pidr_ekf::from_baselines)?;

@@ -34,10 +34,9 @@ pub const SPEED_GATE_PROBABILITY: f64 = 0.99;
 pub struct WindowNhcRun {
     /// The network's estimates used, in time order.
     pub estimates: Vec<VelocityEstimate>,
-    /// NIS of every speed update (1 degree of freedom each), rejected ones included.
+    /// NIS of every speed update (1 degree of freedom each), rejected ones included:
+    /// `speed_nis[i]` is the update by `estimates[i]` (at its time `t`).
     pub speed_nis: Vec<f64>,
-    /// The times \[s\] of those updates.
-    pub speed_nis_t: Vec<f64>,
     /// Speed updates the gate rejected.
     pub speed_rejected: usize,
     /// NIS of every NHC update (2 degrees of freedom each).
@@ -88,7 +87,6 @@ impl WindowNhc {
         let mut filter = EkfNhc::new(self.params);
 
         let mut speed_nis = Vec::with_capacity(estimates.len());
-        let mut speed_nis_t = Vec::with_capacity(estimates.len());
         let mut rejected = 0;
         let gate = ErrorStateEkf::gate::<1>(SPEED_GATE_PROBABILITY)
             .map_err(super::super::pidr_ekf::from_baselines)?;
@@ -105,7 +103,6 @@ impl WindowNhc {
                     };
                     let outcome = ekf.update(&z, Some(gate))?;
                     speed_nis.push(outcome.nis);
-                    speed_nis_t.push(imu[k].t);
                     rejected += usize::from(!outcome.accepted);
                 }
                 Ok(())
@@ -126,7 +123,6 @@ impl WindowNhc {
         self.last = Some(WindowNhcRun {
             estimates,
             speed_nis,
-            speed_nis_t,
             speed_rejected: rejected,
             nhc_nis: filter.nhc_nis().to_vec(),
         });

@@ -13,7 +13,7 @@ use super::common::{split_records, StudyContext};
 use super::protocols::{unseen_robot_records, VIB_ROBOT_GROUP, VIB_UNSEEN_GROUP};
 use crate::data::simulated::load_trajectories;
 use crate::experiments::consistency::{
-    common_epochs, pool, test_epochs, McConsistency, MonteCarlo, BAND_PROBABILITY, POOLED,
+    common_epochs, pool, test_epochs, McConsistency, McSeries, MonteCarlo, BAND_PROBABILITY, POOLED,
 };
 use crate::experiments::results::PartResults;
 use crate::experiments::study::Study;
@@ -84,14 +84,16 @@ impl MethodContext for Recording<'_, '_> {
     }
 }
 
-/// One protocol: its name, dataset (for the trainings' labels), training records, and the
-/// test records of Monte Carlo run `run`.
+/// One protocol: its name, dataset (for the trainings' labels), training records, the test
+/// records of Monte Carlo run `run`, and those of the study's own run where the study has
+/// simulated them already.
 struct Protocol {
     name: String,
     dataset: String,
     platform: Platform,
     train: Vec<TrajectoryRecord>,
     test: Box<dyn Fn(u64) -> Result<Vec<TrajectoryRecord>> + Sync>,
+    first: Option<Vec<TrajectoryRecord>>,
 }
 
 /// The test records `names` of built-in dataset `dataset` in run `run`, in that order.
@@ -124,6 +126,7 @@ fn protocols(study: &mut Study) -> Result<Vec<Protocol>> {
         platform: Platform::Robot,
         test: Box::new(dataset_test(robot.clone(), names(&rtest))),
         train: rtrain.clone(),
+        first: Some(rtest),
     });
     out.push(Protocol {
         name: "robot: unseen path".into(),
@@ -131,6 +134,7 @@ fn protocols(study: &mut Study) -> Result<Vec<Protocol>> {
         platform: Platform::Robot,
         test: Box::new(|run| unseen_robot_records(run, "", "")),
         train: rtrain,
+        first: None,
     });
     out.push(Protocol {
         name: VIB_ROBOT_GROUP.into(),
@@ -138,6 +142,7 @@ fn protocols(study: &mut Study) -> Result<Vec<Protocol>> {
         platform: Platform::Robot,
         test: Box::new(dataset_test(robot_vib.clone(), names(&vtest))),
         train: vtrain.clone(),
+        first: Some(vtest),
     });
     out.push(Protocol {
         name: VIB_UNSEEN_GROUP.into(),
@@ -145,6 +150,7 @@ fn protocols(study: &mut Study) -> Result<Vec<Protocol>> {
         platform: Platform::Robot,
         test: Box::new(move |run| unseen_robot_records(run, vib, " vibration")),
         train: vtrain,
+        first: None,
     });
     out.push(Protocol {
         name: "AUV: paper split (unseen missions), Set-1".into(),
@@ -152,6 +158,7 @@ fn protocols(study: &mut Study) -> Result<Vec<Protocol>> {
         platform: Platform::Auv,
         test: Box::new(dataset_test(auv, names(&atest))),
         train: atrain,
+        first: Some(atest),
     });
     Ok(out)
 }
@@ -184,7 +191,7 @@ pub fn consistency(study: &mut Study) -> Result<PartResults> {
         "rosbot, rosbot-vib, auv",
     );
     let mut rows = Vec::new();
-    for protocol in protocols(study)? {
+    for mut protocol in protocols(study)? {
         let methods = filters(study, protocol.platform);
         if methods.is_empty() {
             continue;
@@ -196,7 +203,10 @@ pub fn consistency(study: &mut Study) -> Result<PartResults> {
             settings.runs
         );
         // the first run through the study's context: the networks are trained (or reused)
-        let first = (protocol.test)(study.run)?;
+        let first = match protocol.first.take() {
+            Some(f) => f,
+            None => (protocol.test)(study.run)?,
+        };
         let mut frozen = Frozen {
             baselines: study.profile.baselines,
             pidr_ekf: study.profile.pidr_ekf,
@@ -258,6 +268,65 @@ pub fn consistency(study: &mut Study) -> Result<PartResults> {
     Ok(part)
 }
 
+/// A filter's statistics the test averages: the position NEES (3 dof) and the NIS of its
+/// updates (its own dof).
+#[derive(Clone, Copy)]
+enum Stat {
+    Nees,
+    Nis,
+}
+
+impl Stat {
+    const BOTH: [Stat; 2] = [Stat::Nees, Stat::Nis];
+
+    fn name(self) -> &'static str {
+        match self {
+            Stat::Nees => "NEES",
+            Stat::Nis => "NIS",
+        }
+    }
+
+    /// The (t, value) series of one run, and the dof of one value (`None`: the filter
+    /// reported no such statistic).
+    fn of(self, e: &Evaluation) -> Option<(&[[f64; 2]], usize)> {
+        let c = e.consistency.as_ref()?;
+        match self {
+            Stat::Nees => Some((&c.nees_series, 3)),
+            Stat::Nis => c.nis.as_ref().map(|s| (c.nis_series.as_slice(), s.dof)),
+        }
+    }
+}
+
+/// Epochs matched over the runs (time since the start, every run's value), for pooling.
+type Matched = Vec<(f64, Vec<f64>)>;
+
+/// The test of `stat` over the runs `ok` of one trajectory, with its matched epochs and dof;
+/// `None` where the filter reports no such statistic.
+fn test_stat(
+    ok: &[&Evaluation],
+    stat: Stat,
+    t0: f64,
+    settle_s: f64,
+) -> Option<Result<(Matched, usize, McSeries)>> {
+    let dof = ok.iter().find_map(|e| stat.of(e))?.1;
+    let series: Vec<&[[f64; 2]]> = ok
+        .iter()
+        .map(|e| stat.of(e).map_or(&[][..], |(s, _)| s))
+        .collect();
+    Some(common_epochs(&series, t0).and_then(|m| {
+        let s = test_epochs(&m, dof, settle_s)?;
+        Ok((m, dof, s))
+    }))
+}
+
+/// Sets `stat`'s test in `row`.
+fn set(row: &mut McConsistency, stat: Stat, s: McSeries) {
+    match stat {
+        Stat::Nees => row.nees = Some(s),
+        Stat::Nis => row.nis = Some(s),
+    }
+}
+
 /// The rows of one filter on one protocol: one per trajectory, then the pooled one.
 fn rows_of(
     protocol: &str,
@@ -267,10 +336,20 @@ fn rows_of(
     first_run: u64,
     settle_s: f64,
 ) -> Vec<McConsistency> {
+    let row = |trajectory: &str, runs: usize, failed: Vec<String>, prmse_m: f64| McConsistency {
+        protocol: protocol.into(),
+        method: method.into(),
+        trajectory: trajectory.into(),
+        runs,
+        failed,
+        prmse_m,
+        nees: None,
+        nis: None,
+        note: None,
+    };
     let mut rows = Vec::new();
-    let mut pooled_nees = Vec::new();
-    let mut pooled_nis = Vec::new();
-    let mut nis_dof = None;
+    // per statistic: every trajectory's matched epochs (all runs succeeded), and the dof
+    let mut pooled: [(Vec<Matched>, Option<usize>); 2] = Default::default();
     for (j, rec) in first.iter().enumerate() {
         let t0 = rec.imu.first().map_or(0.0, |s| s.t);
         let mut failed = Vec::new();
@@ -284,62 +363,21 @@ fn rows_of(
                 None => failed.push(format!("run {}: no result", first_run + k as u64)),
             }
         }
-        let mut row = McConsistency {
-            protocol: protocol.into(),
-            method: method.into(),
-            trajectory: rec.name.clone(),
-            runs: ok.len(),
-            failed,
-            prmse_m: ok.iter().map(|e| e.prmse_m).sum::<f64>() / ok.len().max(1) as f64,
-            nees: None,
-            nis: None,
-            note: None,
-        };
+        let prmse = ok.iter().map(|e| e.prmse_m).sum::<f64>() / ok.len().max(1) as f64;
+        let mut r = row(&rec.name, ok.len(), failed, prmse);
         let mut notes = Vec::new();
         if ok.len() >= 2 {
-            let series = |f: &dyn Fn(&Evaluation) -> Vec<[f64; 2]>| -> Vec<Vec<[f64; 2]>> {
-                ok.iter().map(|e| f(e)).collect()
-            };
-            let nees = series(&|e| {
-                e.consistency
-                    .as_ref()
-                    .map(|c| c.nees_series.clone())
-                    .unwrap_or_default()
-            });
-            match common_epochs(&nees, t0).and_then(|e| {
-                let s = test_epochs(&e, 3, settle_s)?;
-                Ok((e, s))
-            }) {
-                Ok((e, s)) => {
-                    if ok.len() == runs.len() {
-                        pooled_nees.push(e);
-                    }
-                    row.nees = Some(s);
-                }
-                Err(e) => notes.push(format!("NEES: {e:#}")),
-            }
-            let dof = ok
-                .iter()
-                .find_map(|e| e.consistency.as_ref()?.nis.as_ref().map(|s| s.dof));
-            if let Some(dof) = dof {
-                nis_dof = Some(dof);
-                let nis = series(&|e| {
-                    e.consistency
-                        .as_ref()
-                        .map(|c| c.nis_series.clone())
-                        .unwrap_or_default()
-                });
-                match common_epochs(&nis, t0).and_then(|e| {
-                    let s = test_epochs(&e, dof, settle_s)?;
-                    Ok((e, s))
-                }) {
-                    Ok((e, s)) => {
+            for (stat, pool_of) in Stat::BOTH.into_iter().zip(pooled.iter_mut()) {
+                match test_stat(&ok, stat, t0, settle_s) {
+                    None => {}
+                    Some(Ok((matched, dof, s))) => {
                         if ok.len() == runs.len() {
-                            pooled_nis.push(e);
+                            pool_of.0.push(matched);
                         }
-                        row.nis = Some(s);
+                        pool_of.1 = Some(dof);
+                        set(&mut r, stat, s);
                     }
-                    Err(e) => notes.push(format!("NIS: {e:#}")),
+                    Some(Err(e)) => notes.push(format!("{}: {e:#}", stat.name())),
                 }
             }
         } else {
@@ -349,41 +387,29 @@ fn rows_of(
                 runs.len()
             ));
         }
-        row.note = (!notes.is_empty()).then(|| notes.join("; "));
-        rows.push(row);
+        r.note = (!notes.is_empty()).then(|| notes.join("; "));
+        rows.push(r);
     }
     if first.len() > 1 {
-        let per_traj: Vec<&McConsistency> = rows.iter().collect();
-        let mut row = McConsistency {
-            protocol: protocol.into(),
-            method: method.into(),
-            trajectory: POOLED.into(),
-            runs: runs.len(),
-            failed: Vec::new(),
-            prmse_m: per_traj.iter().map(|r| r.prmse_m).sum::<f64>() / per_traj.len() as f64,
-            nees: None,
-            nis: None,
-            note: None,
-        };
+        let prmse = rows.iter().map(|r| r.prmse_m).sum::<f64>() / rows.len() as f64;
+        let mut r = row(POOLED, runs.len(), Vec::new(), prmse);
         let mut notes = Vec::new();
-        if pooled_nees.len() == first.len() {
-            match pool(&pooled_nees, 1e-3).and_then(|p| test_epochs(&p, 3, settle_s)) {
-                Ok(s) => row.nees = Some(s),
-                Err(e) => notes.push(format!("NEES not pooled: {e:#}")),
+        for (stat, (matched, dof)) in Stat::BOTH.into_iter().zip(&pooled) {
+            let Some(dof) = *dof else { continue };
+            if matched.len() < first.len() {
+                notes.push(format!(
+                    "{} not pooled: a trajectory had failed runs",
+                    stat.name()
+                ));
+                continue;
             }
-        } else {
-            notes.push("NEES not pooled: a trajectory had failed runs".into());
-        }
-        if let Some(dof) = nis_dof {
-            if pooled_nis.len() == first.len() {
-                match pool(&pooled_nis, 1e-3).and_then(|p| test_epochs(&p, dof, settle_s)) {
-                    Ok(s) => row.nis = Some(s),
-                    Err(e) => notes.push(format!("NIS not pooled: {e:#}")),
-                }
+            match pool(matched, 1e-3).and_then(|p| test_epochs(&p, dof, settle_s)) {
+                Ok(s) => set(&mut r, stat, s),
+                Err(e) => notes.push(format!("{} not pooled: {e:#}", stat.name())),
             }
         }
-        row.note = (!notes.is_empty()).then(|| notes.join("; "));
-        rows.push(row);
+        r.note = (!notes.is_empty()).then(|| notes.join("; "));
+        rows.push(r);
     }
     rows
 }

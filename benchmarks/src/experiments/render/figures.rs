@@ -284,12 +284,7 @@ pub(super) fn monte_carlo_figure(
     );
     for r in shown {
         let s = r.nees.as_ref()?;
-        let (x, y): (Vec<f64>, Vec<f64>) = s
-            .series
-            .iter()
-            .filter(|p| p[1] > 0.0 && p[1].is_finite())
-            .map(|p| (p[0], p[1]))
-            .unzip();
+        let (x, y) = positive(&s.series);
         if !x.is_empty() {
             chart = chart.with_series(series(&r.method, x, y));
         }

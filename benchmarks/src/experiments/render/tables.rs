@@ -371,14 +371,14 @@ pub(super) fn monte_carlo_table(mc: &MonteCarlo, protocol: &str) -> Option<Table
         }
         t.push_row(row);
     }
-    let band = rows_band(mc);
+    let band = band_note(mc);
     Some(t
         .with_note(format!("Bar-Shalom, Li and Kirubarajan (2001), section 5.4: the same trajectory simulated {} times (Monte Carlo runs {} to {}: each its own IMU errors, GT noise and environment), the NEES averaged over the runs at each reference epoch (ANEES), and the share of epochs after the first {} s at which the ANEES lies inside its two-sided {:.0} % chi-square band{band}. A consistent filter is inside at about 95 % of the epochs; above the band its covariance is too small, below too large. The networks are trained once on the study run's training trajectories.", mc.runs, mc.first_run, mc.first_run + mc.runs as u64 - 1, mc.settle_s, 100.0 * mc.probability))
         .with_note("'all (pooled)': every trajectory's runs averaged together at matching times since the start, with the band of M T values. The NIS is averaged at the update epochs every run shares (an update rejected by a gate still counts)."))
 }
 
 /// The band of M runs' ANEES (3 dof), for the table's note.
-fn rows_band(mc: &MonteCarlo) -> String {
+fn band_note(mc: &MonteCarlo) -> String {
     match baselines::ekf::mean_nees_interval(3, mc.runs, mc.probability) {
         Ok((lo, hi)) => format!(" ({lo:.2} to {hi:.2} for 3 dof and {} runs)", mc.runs),
         Err(_) => String::new(),
