@@ -81,9 +81,87 @@ pub(crate) fn write_atomic_with(
     result
 }
 
+/// Whether `name` is a temporary of [`write_atomic_with`]: `.{file}.{pid}-{n}.tmp`, with an
+/// optional extension after it.
+fn is_temporary(name: &str) -> bool {
+    let Some(rest) = name.strip_prefix('.') else {
+        return false;
+    };
+    let Some(at) = rest.rfind(".tmp") else {
+        return false;
+    };
+    let (head, tail) = rest.split_at(at);
+    let tail = &tail[4..];
+    if !(tail.is_empty() || (tail.starts_with('.') && !tail[1..].contains('.'))) {
+        return false;
+    }
+    let Some((file, id)) = head.rsplit_once('.') else {
+        return false;
+    };
+    let digits = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
+    !file.is_empty()
+        && id
+            .split_once('-')
+            .is_some_and(|(p, n)| digits(p) && digits(n))
+}
+
+/// Removes from `dir` the temporaries that an atomic write killed mid-way left behind
+/// (`.{file}.{pid}-{n}.tmp[.ext]`, the names [`write_atomic`] and the figure writers use);
+/// returns how many. Only for a folder the caller owns and no other process writes into at
+/// the same time (a resumed command's own output): another writer's temporary would go too.
+/// A missing folder has none.
+///
+/// # Errors
+/// [`Error::Io`] when the folder cannot be read or a temporary cannot be removed.
+pub fn remove_interrupted_writes(dir: impl AsRef<Path>) -> Result<usize> {
+    let dir = dir.as_ref();
+    let entries = match fs::read_dir(dir) {
+        Ok(e) => e,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(0),
+        Err(e) => return Err(Error::io("reading folder", dir, e)),
+    };
+    let mut removed = 0;
+    for entry in entries {
+        let entry = entry.map_err(|e| Error::io("reading folder", dir, e))?;
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let path = entry.path();
+        if is_temporary(&name) && path.is_file() {
+            fs::remove_file(&path).map_err(|e| Error::io("removing", &path, e))?;
+            removed += 1;
+        }
+    }
+    Ok(removed)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn interrupted_writes_are_recognised_and_removed_and_nothing_else() {
+        assert!(is_temporary(".a.png.8344-0.tmp.png"));
+        assert!(is_temporary(".results.csv.12-7.tmp"));
+        for keep in [
+            "a.png",
+            ".hidden",
+            ".a.png.tmp",
+            ".a.png.x-1.tmp",
+            ".a.png.1-1.tmp.png.bak",
+            "a.png.1-1.tmp",
+        ] {
+            assert!(!is_temporary(keep), "{keep}");
+        }
+        let dir = tempfile::tempdir().unwrap();
+        fs::write(dir.path().join(".fig.png.99-3.tmp.png"), b"partial").unwrap();
+        fs::write(dir.path().join("fig.png"), b"done").unwrap();
+        fs::write(dir.path().join(".keep"), b"a user's").unwrap();
+        assert_eq!(remove_interrupted_writes(dir.path()).unwrap(), 1);
+        assert_eq!(entries(dir.path()), vec![".keep", "fig.png"]);
+        assert_eq!(
+            remove_interrupted_writes(dir.path().join("none")).unwrap(),
+            0
+        );
+    }
 
     fn entries(dir: &Path) -> Vec<String> {
         let mut v: Vec<String> = fs::read_dir(dir)

@@ -94,7 +94,7 @@ mod table_width;
 mod theme;
 mod trajectory;
 
-pub use atomic::{write_atomic, write_json};
+pub use atomic::{remove_interrupted_writes, write_atomic, write_json};
 pub use bar_chart::{BarChart, BarGroup};
 pub use chart::Chart;
 pub use color::{ciede2000, ciede2000_lab, srgb_to_lab, tint, Lab, Rgb};

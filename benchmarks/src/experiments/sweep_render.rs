@@ -14,6 +14,9 @@ pub fn write_figures(
     params: Vec<String>,
     out: &std::path::Path,
 ) -> Result<()> {
+    // a sweep killed while it drew its figures left their temporaries; the resumed sweep
+    // owns the folder and draws every figure again
+    reports::remove_interrupted_writes(out.join("figures"))?;
     for (stem, chart) in sweep_charts(summary, params) {
         reports::Chart::save(&chart, out.join("figures").join(stem))?;
     }
