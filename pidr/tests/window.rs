@@ -90,6 +90,7 @@ fn a_checkpoint_round_trips_and_a_tampered_one_is_refused() {
     let dir = tempfile::tempdir().unwrap();
     m.save(dir.path()).unwrap();
     let back = WindowModel::load(dir.path()).unwrap();
+    assert_eq!(back.correlation_time_s(), m.correlation_time_s());
     let ends = [100, 700];
     assert_eq!(
         m.predict_at(&data[0].imu, &ends).unwrap(),
@@ -118,6 +119,13 @@ fn the_filter_navigates_an_unseen_circle_better_than_the_ins() {
     ];
     let (model, report) = train_window(&config(40), &training, |_| {}).unwrap();
     assert!(report.epochs.last().unwrap().total < report.epochs[0].total);
+    // overlapping windows (2 s long, one per 0.1 s GT sample) share most of their samples,
+    // so the held-out errors are correlated over many GT intervals: the filter's correlation
+    // factor comes from that
+    eprintln!("correlation time {:?} s", report.correlation_time_s);
+    for t in report.correlation_time_s {
+        assert!(t.is_finite() && t > 0.3, "{:?}", report.correlation_time_s);
+    }
     let test_motion = circle(16.0);
     let test = trajectory("t", &test_motion, 60.0, RATE_HZ, 10, &errors(9));
     let initial = test_motion.pose(0.0);

@@ -28,6 +28,7 @@
 //! lateral_sigma_mps = 0.02
 //! vertical_sigma_mps = 0.02
 //! interval_s = 0.1                   # 0: every IMU sample
+//! fit_on_training = false            # true: both sigmas fitted on a benchmark's training runs (nhc_fit)
 //!
 //! [ekf-nhc.zupt]
 //! enabled = true
@@ -430,6 +431,10 @@ pub struct NhcSpec {
     pub vertical_sigma_mps: f64,
     /// Interval between NHC updates \[s\]; 0 updates at every IMU sample.
     pub interval_s: f64,
+    /// Whether a benchmark fits both sigmas on its split's training runs
+    /// ([`super::nhc_fit`]), starting from the configured ones; without training runs (or
+    /// false) the configured sigmas hold.
+    pub fit_on_training: bool,
 }
 
 impl Default for NhcSpec {
@@ -438,6 +443,7 @@ impl Default for NhcSpec {
             lateral_sigma_mps: 0.02,
             vertical_sigma_mps: 0.02,
             interval_s: 0.1,
+            fit_on_training: false,
         }
     }
 }
@@ -539,6 +545,7 @@ pub struct NhcParams {
     lateral_sigma: f64,
     vertical_sigma: f64,
     interval: f64,
+    fit_on_training: bool,
 }
 
 impl NhcParams {
@@ -553,6 +560,10 @@ impl NhcParams {
     /// Update interval \[s\] (0: every sample).
     pub fn interval(&self) -> f64 {
         self.interval
+    }
+    /// Whether a benchmark fits the sigmas on its training runs ([`super::nhc_fit`]).
+    pub fn fit_on_training(&self) -> bool {
+        self.fit_on_training
     }
 }
 
@@ -661,6 +672,18 @@ impl EkfNhcParams {
             validate::positive("ekf-nhc.nhc.lateral_sigma_mps", lateral_sigma)?;
         Ok(self)
     }
+    /// These parameters with the NHC sigmas `lateral_sigma` and `vertical_sigma` [m/s]
+    /// (fitted on training runs by [`super::nhc_fit`], say); the rest stays.
+    ///
+    /// # Errors
+    /// A sigma that is not finite and > 0.
+    pub fn with_nhc_sigmas(mut self, lateral_sigma: f64, vertical_sigma: f64) -> Result<Self> {
+        self.nhc.lateral_sigma =
+            validate::positive("ekf-nhc.nhc.lateral_sigma_mps", lateral_sigma)?;
+        self.nhc.vertical_sigma =
+            validate::positive("ekf-nhc.nhc.vertical_sigma_mps", vertical_sigma)?;
+        Ok(self)
+    }
 }
 
 impl Default for EkfNhcParams {
@@ -701,6 +724,7 @@ impl EkfNhcSpec {
                 n.interval_s,
                 Interval::closed(0.0, 60.0),
             )?,
+            fit_on_training: n.fit_on_training,
         };
         let zupt = ZuptParams {
             sigma: validate::positive("ekf-nhc.zupt.sigma_mps", z.sigma_mps)?,

@@ -50,12 +50,14 @@
 //! covariance and an attitude-mapping slot ([`PvaMeasurement`]) for the PiDR-EKF.
 
 pub mod attitude;
+pub mod autocorrelation;
 pub mod blocks;
 pub mod consistency;
 pub mod filter;
 pub mod hyperparams;
 pub mod measurement;
 pub mod navigator;
+pub mod nhc_fit;
 pub mod propagation;
 pub mod state;
 pub mod stops;
@@ -73,6 +75,7 @@ pub use measurement::{
     BodyVelocity, ForwardSpeed, Measurement, MeasurementModel, NonHolonomic, NonHolonomicAt,
     PositionMeasurement, PvaMeasurement, ZeroVelocity,
 };
-pub use navigator::{EkfNhc, EkfRunStats};
+pub use navigator::{EkfNhc, EkfRunStats, NhcInnovation};
+pub use nhc_fit::{fit_nhc_noise, NhcNoiseFit};
 pub use state::{ErrorMatrix, ErrorVector, Nominal, ATT, BA, BG, N, POS, VEL};
 pub use stops::StopDetector;

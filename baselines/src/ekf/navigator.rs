@@ -11,7 +11,7 @@
 
 use super::filter::ErrorStateEkf;
 use super::hyperparams::EkfNhcParams;
-use super::measurement::{NonHolonomic, NonHolonomicAt, ZeroVelocity};
+use super::measurement::{MeasurementModel, NonHolonomic, NonHolonomicAt, ZeroVelocity};
 use super::stops::StopDetector;
 use crate::error::Result;
 use crate::morpi::sample_rate;
@@ -30,6 +30,18 @@ pub struct EkfRunStats {
     pub zupt_rejected: usize,
 }
 
+/// One NHC update: its innovation and the part of its covariance the state predicts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NhcInnovation {
+    /// Time \[s\].
+    pub t: f64,
+    /// Innovation y (predicted minus measured: the estimate's lateral and vertical body
+    /// velocity at the constrained point) [m/s].
+    pub y: [f64; 2],
+    /// The diagonal of H P H^T before the update [m^2/s^2] (S = H P H^T + R).
+    pub hph: [f64; 2],
+}
+
 /// The NHC + ZUPT aided error-state EKF navigator.
 #[derive(Clone, Debug)]
 pub struct EkfNhc {
@@ -37,6 +49,7 @@ pub struct EkfNhc {
     stats: EkfRunStats,
     nhc_nis: Vec<f64>,
     nhc_nis_t: Vec<f64>,
+    nhc_innovations: Vec<NhcInnovation>,
 }
 
 impl EkfNhc {
@@ -50,6 +63,7 @@ impl EkfNhc {
             stats: EkfRunStats::default(),
             nhc_nis: Vec::new(),
             nhc_nis_t: Vec::new(),
+            nhc_innovations: Vec::new(),
         }
     }
 
@@ -71,6 +85,11 @@ impl EkfNhc {
     /// The times \[s\] of the NHC updates of [`EkfNhc::nhc_nis`], in the same order.
     pub fn nhc_nis_times(&self) -> &[f64] {
         &self.nhc_nis_t
+    }
+
+    /// The innovations of the NHC updates of the last run, in order ([`super::nhc_fit`]).
+    pub fn nhc_innovations(&self) -> &[NhcInnovation] {
+        &self.nhc_innovations
     }
 
     /// Runs the filter, calling `observe(k, &filter)` after epoch `k` (0 = the initial state),
@@ -105,6 +124,7 @@ impl EkfNhc {
         self.stats = EkfRunStats::default();
         self.nhc_nis.clear();
         self.nhc_nis_t.clear();
+        self.nhc_innovations.clear();
         let mut ekf = ErrorStateEkf::new(self.params.filter(), initial, imu[0].t);
         let mut out = Vec::with_capacity(imu.len());
         out.push(ekf.pose());
@@ -146,17 +166,24 @@ impl EkfNhc {
             }
             if !zupt_applied && k % nhc_every == 0 {
                 let lever = self.params.nhc_lever_arm_m();
-                let outcome = if lever == 0.0 {
-                    ekf.update(&nhc, None)?
+                let m = if lever == 0.0 {
+                    nhc.linearize(ekf.nominal())
                 } else {
                     let w = imu[k].w_b;
-                    let at = NonHolonomicAt {
+                    NonHolonomicAt {
                         nhc,
                         lever_arm_m: lever,
                         w_b: [w.x(), w.y(), w.z()],
-                    };
-                    ekf.update(&at, None)?
+                    }
+                    .linearize(ekf.nominal())
                 };
+                let hph = (m.h * ekf.covariance() * m.h.transpose()).diagonal();
+                let outcome = ekf.update_with(&m, None)?;
+                self.nhc_innovations.push(NhcInnovation {
+                    t: imu[k].t,
+                    y: [m.innovation[0], m.innovation[1]],
+                    hph: [hph[0], hph[1]],
+                });
                 self.nhc_nis.push(outcome.nis);
                 self.nhc_nis_t.push(imu[k].t);
                 self.stats.nhc_updates += 1;

@@ -17,19 +17,15 @@
 //! measurement's error as independent of the last: fused at every GT epoch, a persistent error
 //! would be averaged as if it were white noise, and P would shrink far below the real error.
 //! The calibration therefore also measures, per component, the integrated autocorrelation time
-//! of the training error, T_int = dt (1 + 2 sum_{L >= 1} rho(L)), with rho(L) the error's
-//! autocorrelation at a lag of L GT intervals dt, pooled over the training trajectories and
-//! summed while it stays positive (the initial positive sequence; Geyer, *Practical Markov
-//! chain Monte Carlo*, Statistical Science 7, 1992). Measurements fused every dt_u then carry
-//! about dt_u / T_int independent pieces of information each, so R_ii is multiplied by
-//! max(1, T_int / dt_u): the variance of an average of correlated errors (Bar-Shalom, Li and
-//! Kirubarajan, 2001, section 8.2 on coloured measurement noise, the equivalent white noise
-//! over the correlation time).
+//! T_int of the training error at the GT interval dt, pooled over the training trajectories
+//! ([`baselines::ekf::autocorrelation`]), and R_ii is multiplied by max(1, T_int / dt_u) for updates
+//! every dt_u: the equivalent white noise of an average of correlated errors.
 
 use super::config::PidrEkfConfig;
 use super::MeasurementSource;
 use crate::data::TrajectoryData;
 use crate::error::{Error, Result};
+use baselines::ekf::autocorrelation::integrated_correlation;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -107,7 +103,9 @@ impl MeasurementNoise {
     /// a measured correlation time).
     pub fn correlation_factor(&self, i: usize, update_interval_s: f64) -> f64 {
         match self.correlation_time_s {
-            Some(c) if update_interval_s > 0.0 => (c[i] / update_interval_s).max(1.0),
+            Some(c) if update_interval_s > 0.0 => {
+                baselines::ekf::autocorrelation::correlation_factor(c[i], update_interval_s)
+            }
             _ => 1.0,
         }
     }
@@ -186,38 +184,6 @@ impl MeasurementNoise {
     }
 }
 
-/// 1 + 2 sum_{L >= 1} rho(L) of component `i` of the error series (one per trajectory,
-/// centred on `mean`), rho pooled over the trajectories and summed while it stays positive
-/// and fewer than a quarter of the longest series' epochs apart; 1 for a constant error.
-fn integrated_correlation(series: &[Vec<[f64; 9]>], i: usize, mean: f64) -> f64 {
-    let c = |lag: usize| -> f64 {
-        series
-            .iter()
-            .filter(|s| s.len() > lag)
-            .map(|s| {
-                s.iter()
-                    .zip(&s[lag..])
-                    .map(|(a, b)| (a[i] - mean) * (b[i] - mean))
-                    .sum::<f64>()
-            })
-            .sum()
-    };
-    let c0 = c(0);
-    if c0.is_nan() || c0 <= 0.0 {
-        return 1.0;
-    }
-    let longest = series.iter().map(Vec::len).max().unwrap_or(0);
-    let mut tau = 1.0;
-    for lag in 1..(longest / 4).max(1) {
-        let rho = c(lag) / c0;
-        if rho.is_nan() || rho <= 0.0 {
-            break;
-        }
-        tau += 2.0 * rho;
-    }
-    tau
-}
-
 /// The measurement-noise statistics of `source` (a trained model, or any other source) on
 /// training data: its error against the GT at every GT epoch (see the module doc).
 ///
@@ -286,40 +252,6 @@ pub fn error_components(out: &nav::PoseSample, gt: &nav::PoseSample) -> [f64; 9]
 #[cfg(test)]
 mod tests {
     use super::*;
-    use rand::SeedableRng;
-    use rand_distr::{Distribution, StandardNormal};
-
-    /// AR(1) series e_k = a e_{k-1} + w_k in component 0, white noise in component 1.
-    fn series(a: f64, n: usize, runs: usize) -> Vec<Vec<[f64; 9]>> {
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
-        (0..runs)
-            .map(|_| {
-                let mut e = 0.0;
-                (0..n)
-                    .map(|_| {
-                        let w: f64 = StandardNormal.sample(&mut rng);
-                        e = a * e + w;
-                        let mut v = [0.0; 9];
-                        v[0] = e;
-                        v[1] = StandardNormal.sample(&mut rng);
-                        v
-                    })
-                    .collect()
-            })
-            .collect()
-    }
-
-    #[test]
-    fn the_integrated_correlation_of_an_ar1_error_is_its_closed_form() {
-        // 1 + 2 sum a^L = (1 + a) / (1 - a): 19 for a = 0.9, 1 for white noise
-        let s = series(0.9, 4000, 4);
-        let tau = integrated_correlation(&s, 0, 0.0);
-        assert!((tau - 19.0).abs() < 3.0, "{tau}");
-        let white = integrated_correlation(&s, 1, 0.0);
-        assert!((white - 1.0).abs() < 0.1, "{white}");
-        // a constant error has no spread about its mean: no factor
-        assert_eq!(integrated_correlation(&[vec![[2.0; 9]; 50]], 0, 2.0), 1.0);
-    }
 
     #[test]
     fn the_correlation_factor_counts_independent_updates() {

@@ -39,6 +39,8 @@ pub struct Labelled {
     pub v_b: [f64; 3],
     /// Index of its trajectory in the training set.
     pub trajectory: usize,
+    /// Time of its GT sample (the window's end) \[s\].
+    pub t: f64,
 }
 
 /// One physics pair.
@@ -131,6 +133,7 @@ pub fn build(config: &WindowConfig, training: &[TrajectoryData]) -> Result<Examp
                     x: features(k, scratch)?,
                     v_b: [v_b.x, v_b.y, v_b.z],
                     trajectory: n,
+                    t: g.t,
                 })
             })
             .collect::<Result<_>>()?;

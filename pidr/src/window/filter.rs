@@ -1,13 +1,16 @@
 //! `pidr-window-ekf`: the 15-state error-state EKF of [`baselines::ekf`] propagated with every
 //! IMU sample and updated, every `update_interval_s`, with the windowed network's body-frame
 //! velocity and its learned variance ([`baselines::ekf::BodyVelocity`], R = r_inflation
-//! diag(sigma^2)); optionally with the non-holonomic constraint at the same epochs.
+//! diag(k_c sigma_c^2), k_c = max(1, T_int,c / update_interval_s) the correlation factor the
+//! training measured, [`WindowModel::correlation_factor`]); optionally with the
+//! non-holonomic constraint at the same epochs.
 //!
 //! Before the first full window (the first `window_s` of the run) the filter only predicts.
 //! The network reads the same IMU samples the filter integrates, and consecutive windows
 //! overlap when the update interval is shorter than the window, so its errors are correlated
-//! in time; the NEES against truth (not the NIS) shows whether the filter stays consistent
-//! (docs/physics.md section 5).
+//! in time: the factor k_c widens R to the equivalent white noise of that correlation, and the
+//! NEES against truth (not the NIS) shows whether the filter stays consistent (docs/physics.md
+//! section 5).
 
 use super::model::{VelocityEstimate, WindowModel};
 use crate::error::Result;
@@ -78,6 +81,7 @@ impl WindowEkf {
         nav::navigator::validate_imu(imu)?;
         let estimates = self.model.predict_at(imu, &self.update_epochs(imu))?;
         let inflation = self.model.config().r_inflation();
+        let correlation = self.model.correlation_factor();
         let mut ekf = ErrorStateEkf::new(self.filter, initial, imu[0].t);
         let mut out = Vec::with_capacity(imu.len());
         out.push(ekf.pose());
@@ -93,7 +97,9 @@ impl WindowEkf {
             if let Some(e) = next.next_if(|e| e.index == k) {
                 let z = BodyVelocity {
                     v_b: Vector3::from(e.v_b),
-                    r: Matrix3::from_diagonal(&Vector3::from(e.variance.map(|v| v * inflation))),
+                    r: Matrix3::from_diagonal(&Vector3::from(std::array::from_fn(|c| {
+                        e.variance[c] * inflation * correlation[c]
+                    }))),
                 };
                 let outcome = ekf
                     .update(&z, None)

@@ -110,6 +110,7 @@ pub struct WindowModel {
     norm: WindowNorm,
     weights: InferenceWeights,
     variance_scale: [f64; 3],
+    correlation_time_s: [f64; 3],
 }
 
 #[derive(Serialize, Deserialize)]
@@ -120,6 +121,9 @@ struct Meta {
     rate_hz: f64,
     normalisation: WindowNorm,
     variance_scale: [f64; 3],
+    /// Absent in checkpoints written before it was measured: 0 (no correlation factor).
+    #[serde(default)]
+    correlation_time_s: [f64; 3],
     weights_sha256: String,
 }
 
@@ -152,12 +156,34 @@ impl WindowModel {
             norm,
             weights,
             variance_scale,
+            correlation_time_s: [0.0; 3],
         }
+    }
+
+    /// The model with the correlation time of its calibrated error per component \[s\]
+    /// ([`super::train`]; 0: not measured).
+    pub fn with_correlation_time_s(mut self, correlation_time_s: [f64; 3]) -> Self {
+        self.correlation_time_s = correlation_time_s;
+        self
     }
 
     /// The calibration factor on the learned variances ([`super::train`]).
     pub fn variance_scale(&self) -> [f64; 3] {
         self.variance_scale
+    }
+
+    /// The correlation time of the calibrated error per component \[s\] (0: not measured).
+    pub fn correlation_time_s(&self) -> [f64; 3] {
+        self.correlation_time_s
+    }
+
+    /// The factor on the estimates' variances when a filter fuses them every
+    /// `update_interval_s` of the configuration: max(1, T_int / dt_u) per component
+    /// ([`baselines::ekf::autocorrelation::correlation_factor`]).
+    pub fn correlation_factor(&self) -> [f64; 3] {
+        let dt_u = self.config.update_interval_s();
+        self.correlation_time_s
+            .map(|t| baselines::ekf::autocorrelation::correlation_factor(t, dt_u))
     }
 
     /// The configuration it was trained with.
@@ -262,6 +288,7 @@ impl WindowModel {
             rate_hz: self.layout.rate_hz(),
             normalisation: self.norm.clone(),
             variance_scale: self.variance_scale,
+            correlation_time_s: self.correlation_time_s,
             weights_sha256: sha256_hex(&bytes),
         };
         let path = dir.join(META_FILE);
@@ -346,12 +373,23 @@ impl WindowModel {
                 meta.variance_scale
             )));
         }
+        if !meta
+            .correlation_time_s
+            .iter()
+            .all(|t| t.is_finite() && *t >= 0.0)
+        {
+            return Err(bad(format!(
+                "correlation_time_s = {:?}: need finite values >= 0",
+                meta.correlation_time_s
+            )));
+        }
         Ok(Self::from_parts(
             config,
             layout,
             meta.normalisation,
             weights,
             meta.variance_scale,
-        ))
+        )
+        .with_correlation_time_s(meta.correlation_time_s))
     }
 }

@@ -2,7 +2,8 @@
 //! zero-velocity updates at detected stops and its non-holonomic constraint at its own rate)
 //! with one more measurement, every `update_interval_s` from the first full window on: the
 //! windowed network's forward speed v^b_x with its learned variance
-//! ([`baselines::ekf::ForwardSpeed`], R = r_inflation sigma_x^2), through a chi-square gate
+//! ([`baselines::ekf::ForwardSpeed`], R = r_inflation k_x sigma_x^2, k_x the correlation
+//! factor of [`super::WindowModel::correlation_factor`]), through a chi-square gate
 //! ([`SPEED_GATE_PROBABILITY`]).
 //!
 //! The NHC already holds the lateral and vertical body velocity at a tight sigma, so only the
@@ -84,6 +85,7 @@ impl WindowNhc {
             .model
             .predict_at(imu, &update_epochs(&self.model, imu))?;
         let inflation = self.model.config().r_inflation();
+        let correlation = self.model.correlation_factor()[0];
         let mut filter = EkfNhc::new(self.params);
 
         let mut speed_nis = Vec::with_capacity(estimates.len());
@@ -99,7 +101,7 @@ impl WindowNhc {
                 if let Some(e) = next.next_if(|e| e.index == k) {
                     let z = ForwardSpeed {
                         v_x: e.v_b[0],
-                        variance: e.variance[0] * inflation,
+                        variance: e.variance[0] * inflation * correlation,
                     };
                     let outcome = ekf.update(&z, Some(gate))?;
                     speed_nis.push(outcome.nis);

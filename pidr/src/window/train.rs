@@ -16,7 +16,11 @@
 //! After the fit, the learned variances are calibrated on held-out windows (the last
 //! `validation_fraction` of every training trajectory, not fitted): they are multiplied by
 //! the mean of (y - mu)^2 e^(-s) there, so that on data the fit did not see they match the
-//! errors on average (an NLL fit alone makes them as small as the training errors).
+//! errors on average (an NLL fit alone makes them as small as the training errors). The same
+//! held-out windows, time-contiguous per trajectory, give the correlation time of each
+//! component's normalised error ([`baselines::ekf::autocorrelation`]): the filters fuse the estimates
+//! every `update_interval_s` and multiply their variance by max(1, T_int / dt_u), since the
+//! windows overlap and a network's error persists from one window to the next.
 //!
 //! Everything random (initial weights, batch order, physics pairs) comes from ChaCha8 streams
 //! of the configuration's seed, and the products do not depend on the number of threads, so
@@ -75,6 +79,9 @@ pub struct WindowTraining {
     /// Factor on the learned variances per component: the mean normalised squared error on
     /// the held-out windows (1 without them).
     pub variance_scale: [f64; 3],
+    /// Integrated autocorrelation time of each component's normalised error on the held-out
+    /// windows \[s\] (0 without them).
+    pub correlation_time_s: [f64; 3],
 }
 
 /// The losses of one optimisation step.
@@ -324,8 +331,11 @@ impl WindowTrainer {
         let params =
             Tensor::from_vec(self.params, self.shape.n_params(), &Device::Cpu).ctx("parameters")?;
         let weights = InferenceWeights::from_params(self.shape, &params).ctx("weights")?;
-        let variance_scale =
-            calibrate(&weights, &self.set, &self.validation).ctx("variance calibration")?;
+        let Calibration {
+            variance_scale,
+            correlation_time_s,
+        } = calibrate(&weights, &self.set, &self.examples, &self.validation)
+            .ctx("variance calibration")?;
         let report = WindowTraining {
             epochs: self.epochs,
             steps: self.step,
@@ -333,6 +343,7 @@ impl WindowTrainer {
             pairs: self.n_pairs,
             validation: self.validation.len(),
             variance_scale,
+            correlation_time_s,
         };
         Ok((
             WindowModel::from_parts(
@@ -341,7 +352,8 @@ impl WindowTrainer {
                 self.norm,
                 weights,
                 variance_scale,
-            ),
+            )
+            .with_correlation_time_s(correlation_time_s),
             report,
         ))
     }
@@ -391,16 +403,31 @@ fn held_out(ex: &Examples, fraction: f64) -> Vec<usize> {
     out
 }
 
-/// Per component, the mean of (y - mu)^2 e^(-s) over the held-out windows, clamped to
-/// [`VARIANCE_SCALE_RANGE`]: the factor that makes the learned variances match the errors
-/// on data the fit did not see (1 without held-out windows).
+/// What the held-out windows say of the learned variances.
+struct Calibration {
+    /// Per component, the mean of (y - mu)^2 e^(-s), clamped to [`VARIANCE_SCALE_RANGE`]:
+    /// the factor that makes the learned variances match the errors on data the fit did not
+    /// see (1 without held-out windows).
+    variance_scale: [f64; 3],
+    /// Per component, the integrated autocorrelation time of the normalised error
+    /// (y - mu) e^(-s/2), each trajectory's held-out windows a series, times their median
+    /// spacing \[s\] (0 without held-out windows).
+    correlation_time_s: [f64; 3],
+}
+
+/// The [`Calibration`] of a fit on the held-out windows `validation` (indices into the
+/// labelled windows of `ex`, grouped by trajectory and in time order, as [`held_out`] gives).
 fn calibrate(
     weights: &InferenceWeights,
     set: &TrainingSet,
+    ex: &Examples,
     validation: &[usize],
-) -> candle_core::Result<[f64; 3]> {
+) -> candle_core::Result<Calibration> {
     if validation.is_empty() {
-        return Ok([1.0; 3]);
+        return Ok(Calibration {
+            variance_scale: [1.0; 3],
+            correlation_time_s: [0.0; 3],
+        });
     }
     let d = set.d;
     let rows: Vec<f32> = validation
@@ -410,12 +437,40 @@ fn calibrate(
     let out = weights.forward_rows(&rows, validation.len())?;
     let (lo, hi) = LOG_VARIANCE_RANGE;
     let mut sum = [0.0f64; 3];
+    let mut series: Vec<Vec<[f64; 3]>> = Vec::new();
+    let mut spacing = Vec::new();
+    let mut last: Option<&super::examples::Labelled> = None;
     for (o, &i) in out.chunks_exact(OUTPUT_DIM).zip(validation) {
-        for (c, acc) in sum.iter_mut().enumerate() {
+        let z: [f64; 3] = std::array::from_fn(|c| {
             let err = f64::from(set.y[3 * i + c]) - f64::from(o[c]);
-            *acc += err * err * (-f64::from(o[3 + c]).clamp(lo, hi)).exp();
+            err * (-0.5 * f64::from(o[3 + c]).clamp(lo, hi)).exp()
+        });
+        for (acc, z) in sum.iter_mut().zip(z) {
+            *acc += z * z;
         }
+        let here = &ex.labelled[i];
+        match last {
+            Some(prev) if prev.trajectory == here.trajectory => {
+                spacing.push(here.t - prev.t);
+                if let Some(s) = series.last_mut() {
+                    s.push(z);
+                }
+            }
+            _ => series.push(vec![z]),
+        }
+        last = Some(here);
     }
     let n = validation.len() as f64;
-    Ok(sum.map(|s| (s / n).clamp(VARIANCE_SCALE_RANGE.0, VARIANCE_SCALE_RANGE.1)))
+    spacing.sort_by(f64::total_cmp);
+    let dt = spacing.get(spacing.len() / 2).copied().unwrap_or(0.0);
+    // the normalised errors are centred on their mean per component (a bias counts in the
+    // variance scale, not in the correlation)
+    let mean: [f64; 3] =
+        std::array::from_fn(|c| series.iter().flatten().map(|z| z[c]).sum::<f64>() / n);
+    Ok(Calibration {
+        variance_scale: sum.map(|s| (s / n).clamp(VARIANCE_SCALE_RANGE.0, VARIANCE_SCALE_RANGE.1)),
+        correlation_time_s: std::array::from_fn(|c| {
+            dt * baselines::ekf::autocorrelation::integrated_correlation(&series, c, mean[c])
+        }),
+    })
 }
