@@ -431,9 +431,9 @@ pub struct NhcSpec {
     pub vertical_sigma_mps: f64,
     /// Interval between NHC updates \[s\]; 0 updates at every IMU sample.
     pub interval_s: f64,
-    /// Whether a benchmark fits both sigmas on its split's training runs
+    /// Whether a benchmark's `ekf-nhc` fits both sigmas on its split's training runs
     /// ([`super::nhc_fit`]), starting from the configured ones; without training runs (or
-    /// false) the configured sigmas hold.
+    /// false) the configured sigmas hold. `pidr-window-nhc` keeps the configured sigmas.
     pub fit_on_training: bool,
 }
 
