@@ -17,6 +17,7 @@
 //! pairs_per_label = 1.0
 //! update_interval_s = 1.0
 //! r_inflation = 1.0
+//! correlation_factor = true
 //! use_nhc = false
 //! validation_fraction = 0.2
 //! ```
@@ -35,6 +36,7 @@
 //! | `pairs_per_label` | physics pairs drawn per labelled window | [0, 20] |
 //! | `update_interval_s` | filter update interval \[s\] | > 0 |
 //! | `r_inflation` | factor on the learned variances in the filter | >= 1 |
+//! | `correlation_factor` | also multiply them by max(1, T_int / update_interval_s), T_int the correlation time of the held-out errors ([`super::train`]) | bool |
 //! | `use_nhc` | also apply the non-holonomic constraint at every update (ground robots) | bool |
 //! | `validation_fraction` | the last part of every training trajectory's labelled windows, held out of the fit to calibrate the learned variances (0: no calibration) | [0, 0.5] |
 
@@ -78,6 +80,8 @@ pub struct WindowSpec {
     pub update_interval_s: f64,
     /// Inflation of the learned variances in the filter.
     pub r_inflation: f64,
+    /// The correlation factor on the learned variances in the filter.
+    pub correlation_factor: bool,
     /// Non-holonomic constraint beside the learned velocity.
     pub use_nhc: bool,
     /// Held-out fraction of each training trajectory's labelled windows.
@@ -103,6 +107,7 @@ impl Default for WindowSpec {
             pairs_per_label: 1.0,
             update_interval_s: 1.0,
             r_inflation: 1.0,
+            correlation_factor: true,
             use_nhc: false,
             validation_fraction: 0.2,
         }
@@ -297,6 +302,10 @@ impl WindowConfig {
     /// Inflation of the learned variances.
     pub fn r_inflation(&self) -> f64 {
         self.spec.r_inflation
+    }
+    /// Whether the filters apply the correlation factor to the learned variances.
+    pub fn correlation_factor(&self) -> bool {
+        self.spec.correlation_factor
     }
     /// Held-out fraction of each training trajectory's labelled windows.
     pub fn validation_fraction(&self) -> f64 {

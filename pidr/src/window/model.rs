@@ -179,8 +179,12 @@ impl WindowModel {
 
     /// The factor on the estimates' variances when a filter fuses them every
     /// `update_interval_s` of the configuration: max(1, T_int / dt_u) per component
-    /// ([`baselines::ekf::autocorrelation::correlation_factor`]).
+    /// ([`baselines::ekf::autocorrelation::correlation_factor`]); 1 with the configuration's
+    /// `correlation_factor` off.
     pub fn correlation_factor(&self) -> [f64; 3] {
+        if !self.config.correlation_factor() {
+            return [1.0; 3];
+        }
         let dt_u = self.config.update_interval_s();
         self.correlation_time_s
             .map(|t| baselines::ekf::autocorrelation::correlation_factor(t, dt_u))
