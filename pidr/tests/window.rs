@@ -203,3 +203,40 @@ fn training_is_identical_on_one_and_two_threads() {
     assert_eq!(one, two);
     assert_eq!(r1, r2);
 }
+
+#[test]
+fn a_cross_fitted_calibration_sees_the_error_on_an_unseen_run() {
+    // trained on two circles of other radius and speed: a network fitted on one and asked
+    // about the other extrapolates, so the left-out errors exceed the held-out tails' (the
+    // last fifth of runs the fit has seen)
+    let errors = |s| ImuErrors::mems(s, 1.0);
+    let training = vec![
+        trajectory("a", &circle(20.0), 40.0, RATE_HZ, 10, &errors(1)),
+        trajectory("b", &circle(12.0), 40.0, RATE_HZ, 10, &errors(2)),
+    ];
+    let tail = config(10);
+    let cross = WindowSpec {
+        epochs: 10,
+        hidden_width: 32,
+        batch_size: 64,
+        cross_fit: true,
+        ..WindowSpec::default()
+    }
+    .check()
+    .unwrap();
+    let (_, t) = train_window(&tail, &training, |_| {}).unwrap();
+    let (_, x) = train_window(&cross, &training, |_| {}).unwrap();
+    // every labelled window of both runs is a left-out error, and none is held out of the fit
+    assert_eq!(x.validation, x.labelled);
+    assert!(
+        x.variance_scale[0] > 2.0 * t.variance_scale[0],
+        "{:?} vs {:?}",
+        x.variance_scale,
+        t.variance_scale
+    );
+    // one run cannot be left out of a fit on the others
+    let e = train_window(&cross, &training[..1], |_| {})
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("cross_fit"), "{e}");
+}

@@ -236,7 +236,7 @@ impl Study {
         );
         if !self.progress {
             eprintln!(
-                "trained {label}: {} steps in {wall:.1} s ({} labelled windows, {} physics pairs, {} held out; variance scale {:.3?}, correlation time {:.2?} s)",
+                "trained {label}: {} steps in {wall:.1} s ({} labelled windows, {} physics pairs, variances calibrated on {} windows: scale {:.3?}, correlation time {:.2?} s)",
                 record.steps, report.labelled, report.pairs, report.validation, report.variance_scale, report.correlation_time_s
             );
         }

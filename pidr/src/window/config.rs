@@ -20,6 +20,7 @@
 //! correlation_factor = true
 //! use_nhc = false
 //! validation_fraction = 0.2
+//! cross_fit = false
 //! ```
 //!
 //! | key | meaning | allowed |
@@ -39,6 +40,7 @@
 //! | `correlation_factor` | also multiply them by max(1, T_int / update_interval_s), T_int the correlation time of the held-out errors ([`super::train`]) | bool |
 //! | `use_nhc` | also apply the non-holonomic constraint at every update (ground robots) | bool |
 //! | `validation_fraction` | the last part of every training trajectory's labelled windows, held out of the fit to calibrate the learned variances (0: no calibration) | [0, 0.5] |
+//! | `cross_fit` | calibrate instead on each training trajectory left out of a fit on the others (one more training per trajectory; the model is then fitted on all of them, nothing held out); needs two or more | bool |
 
 use crate::error::{invalid, Error, Result};
 use nav::validate::{non_negative, positive};
@@ -86,6 +88,8 @@ pub struct WindowSpec {
     pub use_nhc: bool,
     /// Held-out fraction of each training trajectory's labelled windows.
     pub validation_fraction: f64,
+    /// Calibration on left-out training trajectories instead of held-out tails.
+    pub cross_fit: bool,
 }
 
 impl Default for WindowSpec {
@@ -110,6 +114,7 @@ impl Default for WindowSpec {
             correlation_factor: true,
             use_nhc: false,
             validation_fraction: 0.2,
+            cross_fit: false,
         }
     }
 }
@@ -239,6 +244,12 @@ impl WindowConfig {
         let checked = self.spec.check()?;
         Ok(checked.with_seed(self.seed))
     }
+    /// The configuration of a cross-fitted calibration's fits: nothing held out.
+    pub(crate) fn without_validation(&self) -> Self {
+        let mut c = self.clone();
+        c.spec.validation_fraction = 0.0;
+        c
+    }
     /// Window length \[s\].
     pub fn window_s(&self) -> f64 {
         self.spec.window_s
@@ -310,6 +321,10 @@ impl WindowConfig {
     /// Held-out fraction of each training trajectory's labelled windows.
     pub fn validation_fraction(&self) -> f64 {
         self.spec.validation_fraction
+    }
+    /// Whether the variances are calibrated on left-out training trajectories.
+    pub fn cross_fit(&self) -> bool {
+        self.spec.cross_fit
     }
     /// Whether the filter also applies the non-holonomic constraint.
     pub fn use_nhc(&self) -> bool {

@@ -22,6 +22,11 @@
 //! every `update_interval_s` and multiply their variance by max(1, T_int / dt_u), since the
 //! windows overlap and a network's error persists from one window to the next.
 //!
+//! With `cross_fit`, the calibration's errors come instead from each training trajectory left
+//! out of a fit on the others (one network per trajectory, its normalisation its own), and the
+//! model is then fitted on all of them with nothing held out: the errors of a network on a
+//! run it never saw, which a held-out tail of seen runs understates on unseen paths.
+//!
 //! Everything random (initial weights, batch order, physics pairs) comes from ChaCha8 streams
 //! of the configuration's seed, and the products do not depend on the number of threads, so
 //! one seed gives the same weights bit for bit on one thread or many.
@@ -328,14 +333,32 @@ impl WindowTrainer {
     /// # Errors
     /// Candle errors.
     pub fn finish(self) -> Result<(WindowModel, WindowTraining)> {
-        let params =
-            Tensor::from_vec(self.params, self.shape.n_params(), &Device::Cpu).ctx("parameters")?;
-        let weights = InferenceWeights::from_params(self.shape, &params).ctx("weights")?;
+        let weights = self.inference_weights()?;
+        let mut residuals = Residuals::default();
+        residuals
+            .add(&weights, &self.set, &self.examples, &self.validation)
+            .ctx("variance calibration")?;
+        self.finish_with(weights, residuals.calibration())
+    }
+
+    /// The current weights for inference.
+    fn inference_weights(&self) -> Result<InferenceWeights> {
+        let params = Tensor::from_vec(self.params.clone(), self.shape.n_params(), &Device::Cpu)
+            .ctx("parameters")?;
+        InferenceWeights::from_params(self.shape, &params).ctx("weights")
+    }
+
+    /// The model of `weights` (this trainer's) with `calibration` (see
+    /// [`WindowTrainer::finish`]).
+    fn finish_with(
+        self,
+        weights: InferenceWeights,
+        calibration: Calibration,
+    ) -> Result<(WindowModel, WindowTraining)> {
         let Calibration {
             variance_scale,
             correlation_time_s,
-        } = calibrate(&weights, &self.set, &self.examples, &self.validation)
-            .ctx("variance calibration")?;
+        } = calibration;
         let report = WindowTraining {
             epochs: self.epochs,
             steps: self.step,
@@ -366,8 +389,20 @@ impl WindowTrainer {
 pub fn train_window(
     config: &WindowConfig,
     training: &[TrajectoryData],
-    mut progress: impl FnMut(&WindowEpoch),
+    progress: impl FnMut(&WindowEpoch),
 ) -> Result<(WindowModel, WindowTraining)> {
+    if config.cross_fit() {
+        return train_cross_fitted(config, training, progress);
+    }
+    fit(config, training, progress)?.finish()
+}
+
+/// A trainer on `training` run for the configured epochs.
+fn fit(
+    config: &WindowConfig,
+    training: &[TrajectoryData],
+    mut progress: impl FnMut(&WindowEpoch),
+) -> Result<WindowTrainer> {
     let mut trainer = WindowTrainer::new(config, training)?;
     for _ in 0..config.epochs() {
         for _ in 0..trainer.steps_per_epoch() {
@@ -377,7 +412,47 @@ pub fn train_window(
             progress(row);
         }
     }
-    trainer.finish()
+    Ok(trainer)
+}
+
+/// The cross-fitted training (module doc): one fit per left-out trajectory, then the model on
+/// all of them with the left-out errors' calibration.
+fn train_cross_fitted(
+    config: &WindowConfig,
+    training: &[TrajectoryData],
+    progress: impl FnMut(&WindowEpoch),
+) -> Result<(WindowModel, WindowTraining)> {
+    if training.len() < 2 {
+        return Err(Error::InvalidData {
+            trajectory: format!("{} training trajectory", training.len()),
+            reason:
+                "window.cross_fit needs two or more training trajectories (one left out per fit)"
+                    .into(),
+        });
+    }
+    let inner = config.without_validation();
+    let mut residuals = Residuals::default();
+    for (i, left_out) in training.iter().enumerate() {
+        let rest: Vec<TrajectoryData> = training
+            .iter()
+            .enumerate()
+            .filter(|(j, _)| *j != i)
+            .map(|(_, t)| t.clone())
+            .collect();
+        let trainer = fit(&inner, &rest, |_| {})?;
+        let ex = build(&inner, std::slice::from_ref(left_out))?;
+        let set = training_set(&ex, &trainer.norm);
+        let all: Vec<usize> = (0..ex.labelled.len()).collect();
+        residuals
+            .add(&trainer.inference_weights()?, &set, &ex, &all)
+            .ctx("cross-fitted calibration")?;
+    }
+    let trainer = fit(&inner, training, progress)?;
+    let validation = residuals.count();
+    let weights = trainer.inference_weights()?;
+    let (model, mut report) = trainer.finish_with(weights, residuals.calibration())?;
+    report.validation = validation;
+    Ok((model, report))
 }
 
 /// Range of the variance calibration factor.
@@ -415,62 +490,91 @@ struct Calibration {
     correlation_time_s: [f64; 3],
 }
 
-/// The [`Calibration`] of a fit on the held-out windows `validation` (indices into the
-/// labelled windows of `ex`, grouped by trajectory and in time order, as [`held_out`] gives).
-fn calibrate(
-    weights: &InferenceWeights,
-    set: &TrainingSet,
-    ex: &Examples,
-    validation: &[usize],
-) -> candle_core::Result<Calibration> {
-    if validation.is_empty() {
-        return Ok(Calibration {
-            variance_scale: [1.0; 3],
-            correlation_time_s: [0.0; 3],
-        });
-    }
-    let d = set.d;
-    let rows: Vec<f32> = validation
-        .iter()
-        .flat_map(|&i| set.x[i * d..(i + 1) * d].iter().copied())
-        .collect();
-    let out = weights.forward_rows(&rows, validation.len())?;
-    let (lo, hi) = LOG_VARIANCE_RANGE;
-    let mut sum = [0.0f64; 3];
-    let mut series: Vec<Vec<[f64; 3]>> = Vec::new();
-    let mut spacing = Vec::new();
-    let mut last: Option<&super::examples::Labelled> = None;
-    for (o, &i) in out.chunks_exact(OUTPUT_DIM).zip(validation) {
-        let z: [f64; 3] = std::array::from_fn(|c| {
-            let err = f64::from(set.y[3 * i + c]) - f64::from(o[c]);
-            err * (-0.5 * f64::from(o[3 + c]).clamp(lo, hi)).exp()
-        });
-        for (acc, z) in sum.iter_mut().zip(z) {
-            *acc += z * z;
+/// The normalised errors (y - mu) e^(-s/2) a calibration is computed from: one series per
+/// trajectory, in time order, and the spacing of consecutive windows.
+#[derive(Default)]
+struct Residuals {
+    series: Vec<Vec<[f64; 3]>>,
+    spacing: Vec<f64>,
+}
+
+impl Residuals {
+    /// Adds the errors of `weights` on the labelled windows `indices` of `ex` (grouped by
+    /// trajectory and in time order, as [`held_out`] gives), normalised as in `set`.
+    fn add(
+        &mut self,
+        weights: &InferenceWeights,
+        set: &TrainingSet,
+        ex: &Examples,
+        indices: &[usize],
+    ) -> candle_core::Result<()> {
+        if indices.is_empty() {
+            return Ok(());
         }
-        let here = &ex.labelled[i];
-        match last {
-            Some(prev) if prev.trajectory == here.trajectory => {
-                spacing.push(here.t - prev.t);
-                if let Some(s) = series.last_mut() {
+        let d = set.d;
+        let rows: Vec<f32> = indices
+            .iter()
+            .flat_map(|&i| set.x[i * d..(i + 1) * d].iter().copied())
+            .collect();
+        let out = weights.forward_rows(&rows, indices.len())?;
+        let (lo, hi) = LOG_VARIANCE_RANGE;
+        let mut last: Option<&super::examples::Labelled> = None;
+        for (o, &i) in out.chunks_exact(OUTPUT_DIM).zip(indices) {
+            let z: [f64; 3] = std::array::from_fn(|c| {
+                let err = f64::from(set.y[3 * i + c]) - f64::from(o[c]);
+                err * (-0.5 * f64::from(o[3 + c]).clamp(lo, hi)).exp()
+            });
+            let here = &ex.labelled[i];
+            match (last, self.series.last_mut()) {
+                (Some(prev), Some(s)) if prev.trajectory == here.trajectory => {
+                    self.spacing.push(here.t - prev.t);
                     s.push(z);
                 }
+                _ => self.series.push(vec![z]),
             }
-            _ => series.push(vec![z]),
+            last = Some(here);
         }
-        last = Some(here);
+        Ok(())
     }
-    let n = validation.len() as f64;
-    spacing.sort_by(f64::total_cmp);
-    let dt = spacing.get(spacing.len() / 2).copied().unwrap_or(0.0);
-    // the normalised errors are centred on their mean per component (a bias counts in the
-    // variance scale, not in the correlation)
-    let mean: [f64; 3] =
-        std::array::from_fn(|c| series.iter().flatten().map(|z| z[c]).sum::<f64>() / n);
-    Ok(Calibration {
-        variance_scale: sum.map(|s| (s / n).clamp(VARIANCE_SCALE_RANGE.0, VARIANCE_SCALE_RANGE.1)),
-        correlation_time_s: std::array::from_fn(|c| {
-            dt * baselines::ekf::autocorrelation::integrated_correlation(&series, c, mean[c])
-        }),
-    })
+
+    /// Windows added.
+    fn count(&self) -> usize {
+        self.series.iter().map(Vec::len).sum()
+    }
+
+    /// Per component, the mean of z^2 clamped to [`VARIANCE_SCALE_RANGE`], and the integrated
+    /// autocorrelation time of z (centred on its mean: a bias counts in the scale) times the
+    /// median spacing; 1 and 0 without errors.
+    fn calibration(&self) -> Calibration {
+        let n = self.count();
+        if n == 0 {
+            return Calibration {
+                variance_scale: [1.0; 3],
+                correlation_time_s: [0.0; 3],
+            };
+        }
+        let n = n as f64;
+        let mut sum = [0.0f64; 3];
+        for z in self.series.iter().flatten() {
+            for (acc, z) in sum.iter_mut().zip(z) {
+                *acc += z * z;
+            }
+        }
+        let mut spacing = self.spacing.clone();
+        spacing.sort_by(f64::total_cmp);
+        let dt = spacing.get(spacing.len() / 2).copied().unwrap_or(0.0);
+        let mean: [f64; 3] =
+            std::array::from_fn(|c| self.series.iter().flatten().map(|z| z[c]).sum::<f64>() / n);
+        Calibration {
+            variance_scale: sum
+                .map(|s| (s / n).clamp(VARIANCE_SCALE_RANGE.0, VARIANCE_SCALE_RANGE.1)),
+            correlation_time_s: std::array::from_fn(|c| {
+                dt * baselines::ekf::autocorrelation::integrated_correlation(
+                    &self.series,
+                    c,
+                    mean[c],
+                )
+            }),
+        }
+    }
 }
