@@ -40,6 +40,8 @@ pub struct NhcInnovation {
     pub y: [f64; 2],
     /// The diagonal of H P H^T before the update [m^2/s^2] (S = H P H^T + R).
     pub hph: [f64; 2],
+    /// Its NIS y^T S^-1 y (2 degrees of freedom).
+    pub nis: f64,
 }
 
 /// The NHC + ZUPT aided error-state EKF navigator.
@@ -47,8 +49,6 @@ pub struct NhcInnovation {
 pub struct EkfNhc {
     params: EkfNhcParams,
     stats: EkfRunStats,
-    nhc_nis: Vec<f64>,
-    nhc_nis_t: Vec<f64>,
     nhc_innovations: Vec<NhcInnovation>,
 }
 
@@ -61,8 +61,6 @@ impl EkfNhc {
         Self {
             params,
             stats: EkfRunStats::default(),
-            nhc_nis: Vec::new(),
-            nhc_nis_t: Vec::new(),
             nhc_innovations: Vec::new(),
         }
     }
@@ -77,17 +75,13 @@ impl EkfNhc {
         &self.stats
     }
 
-    /// The NIS of every NHC update of the last run (2 degrees of freedom each).
-    pub fn nhc_nis(&self) -> &[f64] {
-        &self.nhc_nis
+    /// The NIS of every NHC update of the last run (2 degrees of freedom each), in order.
+    pub fn nhc_nis(&self) -> impl ExactSizeIterator<Item = f64> + '_ {
+        self.nhc_innovations.iter().map(|u| u.nis)
     }
 
-    /// The times \[s\] of the NHC updates of [`EkfNhc::nhc_nis`], in the same order.
-    pub fn nhc_nis_times(&self) -> &[f64] {
-        &self.nhc_nis_t
-    }
-
-    /// The innovations of the NHC updates of the last run, in order ([`super::nhc_fit`]).
+    /// The innovations of the NHC updates of the last run (time, innovation, predicted
+    /// variance, NIS), in order ([`super::nhc_fit`]).
     pub fn nhc_innovations(&self) -> &[NhcInnovation] {
         &self.nhc_innovations
     }
@@ -122,8 +116,6 @@ impl EkfNhc {
     ) -> Result<Trajectory> {
         nav::navigator::validate_imu(imu)?;
         self.stats = EkfRunStats::default();
-        self.nhc_nis.clear();
-        self.nhc_nis_t.clear();
         self.nhc_innovations.clear();
         let mut ekf = ErrorStateEkf::new(self.params.filter(), initial, imu[0].t);
         let mut out = Vec::with_capacity(imu.len());
@@ -183,9 +175,8 @@ impl EkfNhc {
                     t: imu[k].t,
                     y: [m.innovation[0], m.innovation[1]],
                     hph: [hph[0], hph[1]],
+                    nis: outcome.nis,
                 });
-                self.nhc_nis.push(outcome.nis);
-                self.nhc_nis_t.push(imu[k].t);
                 self.stats.nhc_updates += 1;
             }
             aid(k, &mut ekf)?;

@@ -66,7 +66,7 @@ fn innovations(
     for (imu, initial) in runs {
         let mut filter = EkfNhc::new(*params);
         filter.run_observed(imu, initial, |_, _| Ok(()))?;
-        nis += filter.nhc_nis().iter().sum::<f64>();
+        nis += filter.nhc_nis().sum::<f64>();
         n += filter.nhc_nis().len();
         out.push(filter.nhc_innovations().to_vec());
     }

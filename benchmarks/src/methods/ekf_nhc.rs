@@ -109,10 +109,9 @@ pub fn run_ekf_nhc(
         .with_context(|| format!("{} on {}", names::EKF_NHC, rec.name))?;
     let mut e = score(names::EKF_NHC, rec, &est)?;
     let nis = filter
-        .nhc_nis_times()
+        .nhc_innovations()
         .iter()
-        .zip(filter.nhc_nis())
-        .map(|(t, v)| [*t, *v])
+        .map(|u| [u.t, u.nis])
         .collect();
     e.consistency = Some(FilterConsistency::of(nees.series, nis, 2)?);
     Ok(e)

@@ -126,7 +126,7 @@ impl WindowNhc {
             estimates,
             speed_nis,
             speed_rejected: rejected,
-            nhc_nis: filter.nhc_nis().to_vec(),
+            nhc_nis: filter.nhc_nis().collect(),
         });
         Ok(out)
     }
