@@ -2,8 +2,8 @@
 //! Phi - I have at most 11 nonzero blocks out of 25, so (I + A) P (I + A)^T costs about a third
 //! of the dense product. Fixed capacity, no heap allocation.
 
-use super::state::ErrorMatrix;
-use nalgebra::Matrix3;
+use super::state::{ErrorMatrix, N};
+use nalgebra::{Matrix3, SMatrix};
 
 /// Largest number of nonzero blocks (25 would be a dense 15x15).
 pub const MAX_BLOCKS: usize = 25;
@@ -106,6 +106,23 @@ impl BlockMatrix {
 }
 
 impl BlockMatrix {
+    /// (I + A) X with A = `self`, for a 15 x K matrix X (the cross-covariance of the 15
+    /// states with K states carried beside them).
+    pub fn plus_identity_times<const K: usize>(
+        &self,
+        x: &SMatrix<f64, N, K>,
+    ) -> SMatrix<f64, N, K> {
+        let mut out = *x;
+        for (r, c, a) in self.blocks() {
+            let rows = a * x.fixed_rows::<3>(*c);
+            let mut target = out.fixed_rows_mut::<3>(*r);
+            target += rows;
+        }
+        out
+    }
+}
+
+impl BlockMatrix {
     /// (I + A) D (I + A)^T with A = `self` and D block-diagonal with isotropic blocks
     /// `d[b] I` (block b at rows 3b..3b+3): only pairs of blocks sharing a column contribute
     /// to A D A^T, all 3x3 products.
@@ -162,6 +179,14 @@ mod tests {
         let phi = ErrorMatrix::identity() + a.to_dense();
         let dense = phi * x * phi.transpose();
         assert!((a.sandwich(&x) - dense).abs().max() < 1e-12);
+    }
+
+    #[test]
+    fn a_block_column_times_phi_matches_the_dense_product() {
+        let a = sample().scaled(0.01);
+        let x = SMatrix::<f64, N, 4>::from_fn(|i, j| ((i * 5 + j * 2) % 7) as f64 - 3.0);
+        let phi = ErrorMatrix::identity() + a.to_dense();
+        assert!((a.plus_identity_times(&x) - phi * x).abs().max() < 1e-12);
     }
 
     #[test]

@@ -1,6 +1,7 @@
 //! The error-state EKF: predict on the strapdown mechanization, update with any
 //! [`MeasurementModel`], Joseph-form covariance, closed-loop correction and reset.
 
+use super::blocks::BlockMatrix;
 use super::consistency::{chi_square_quantile, nees};
 use super::hyperparams::FilterParams;
 use super::measurement::{Measurement, MeasurementModel};
@@ -161,13 +162,22 @@ impl ErrorStateEkf {
     /// # Errors
     /// [`Error::NonFinite`] when the nominal state or P becomes non-finite.
     pub fn predict(&mut self, s0: &ImuSample, s1: &ImuSample) -> Result<()> {
+        self.predict_transition(s0, s1).map(|_| ())
+    }
+
+    /// [`Self::predict`], returning the step's transition as A = Phi - I (for states carried
+    /// beside the 15, whose cross-covariance with them propagates as (I + A) P_xc).
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] when the nominal state or P becomes non-finite.
+    pub fn predict_transition(&mut self, s0: &ImuSample, s1: &ImuSample) -> Result<BlockMatrix> {
         let correct = |s: &ImuSample| ImuSample {
             t: s.t,
             f_b: Vec3::from_vector(s.f_b.vector() - self.nominal.accel_bias),
             w_b: Vec3::from_vector(s.w_b.vector() - self.nominal.gyro_bias),
         };
         let inc = CompensatedIncrement::from_rates(&correct(s0), &correct(s1));
-        self.predict_increment(&inc)
+        self.step(&inc)
     }
 
     /// Propagates over one bias-corrected compensated increment.
@@ -175,6 +185,11 @@ impl ErrorStateEkf {
     /// # Errors
     /// [`Error::NonFinite`] when the nominal state or P becomes non-finite.
     pub fn predict_increment(&mut self, inc: &CompensatedIncrement) -> Result<()> {
+        self.step(inc).map(|_| ())
+    }
+
+    #[inline]
+    fn step(&mut self, inc: &CompensatedIncrement) -> Result<BlockMatrix> {
         let dt = inc.dt;
         // navigation-frame specific force over the step, resolved with the start attitude
         let f_n: Vector3<f64> = (self.nominal.c_b_n() * inc.dv).vector() / dt;
@@ -190,7 +205,7 @@ impl ErrorStateEkf {
                 t: inc.t,
             });
         }
-        Ok(())
+        Ok(a)
     }
 
     /// Updates with a measurement model; `gate` is a NIS threshold above which the measurement
@@ -254,6 +269,25 @@ impl ErrorStateEkf {
             nis,
             accepted: true,
         })
+    }
+
+    /// Applies an update computed outside (by a filter that carries more states than these
+    /// 15, [`super::current`]): P becomes `p` (symmetrised), then the nominal state is
+    /// corrected by `dx` and the error state reset.
+    ///
+    /// # Errors
+    /// [`Error::NotPositiveDefinite`] when `p` has no Cholesky factor (nothing is changed).
+    pub fn apply_update(&mut self, dx: &ErrorVector, mut p: ErrorMatrix) -> Result<()> {
+        symmetrize(&mut p);
+        if !is_positive_definite(&p) {
+            return Err(Error::NotPositiveDefinite {
+                matrix: "error covariance P after update".into(),
+                t: self.t(),
+            });
+        }
+        self.p = p;
+        self.nominal.correct(dx);
+        Ok(())
     }
 
     /// The NIS gate for probability `p` and dimension `M`.

@@ -53,6 +53,7 @@ pub mod attitude;
 pub mod autocorrelation;
 pub mod blocks;
 pub mod consistency;
+pub mod current;
 pub mod filter;
 pub mod hyperparams;
 pub mod measurement;
@@ -66,6 +67,7 @@ pub use attitude::h_eta;
 pub use consistency::{
     chi_square_interval, chi_square_quantile, mean_nees_interval, nees, nis, ConsistencySummary,
 };
+pub use current::{CurrentEkf, CurrentPrior};
 pub use filter::{ErrorStateEkf, UpdateOutcome};
 pub use hyperparams::{
     EkfNhcParams, EkfNhcSpec, FilterParams, FilterSpec, ImuFigures, InitialSigma, InitialSpec,
