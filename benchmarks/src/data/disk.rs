@@ -155,6 +155,9 @@ pub fn records_from_dir(
                     (None, Some(sigma)) => Some(GtNoise::position_only(sigma)),
                     (None, None) => None,
                 },
+                current: scenario
+                    .as_ref()
+                    .and_then(crate::vocabulary::record::current_prior_of),
                 scored_against_gt: !noise_free,
             })
         })

@@ -79,7 +79,7 @@ pub fn run_window_ekf(
     rec: &TrajectoryRecord,
 ) -> Result<Evaluation> {
     let filter = pidr_ekf_config(section, rec)?.filter();
-    let mut f = WindowEkf::new(model.clone(), filter, nhc);
+    let mut f = WindowEkf::new(model.clone(), filter, nhc).with_current(rec.current);
     let mut nees = NeesAtReference::new(rec);
     let est = f
         .run_observed(&rec.imu, &rec.initial(), |k, ekf| {

@@ -40,6 +40,10 @@ pub struct TrajectoryRecord {
     /// scenario's; an imported recording: its map's `reference.position_sigma_m`). The filters
     /// start from the first GT sample, so their initial sigmas are at least these.
     pub gt_noise: Option<GtNoise>,
+    /// The prior of the water current the record was flown in, where its dataset documents one
+    /// (a simulated run: its scenario's `[current]`; an imported recording: none). A filter that
+    /// measures the velocity through the water carries the current as states with this prior.
+    pub current: Option<baselines::ekf::CurrentPrior>,
     /// Whether the record is scored against its GT itself (an imported recording has no
     /// noise-free truth): a filter's NEES then compares its error with P plus the GT's noise.
     pub scored_against_gt: bool,
@@ -54,6 +58,25 @@ pub struct GtNoise {
     pub velocity_mps: [f64; 3],
     /// Roll, pitch, yaw \[rad\] (0 where unknown).
     pub attitude_rad: [f64; 3],
+}
+
+/// The prior of the current a scenario draws per run: the second moment of its mean and the
+/// slow variation's sigmas and correlation time (`sim::environment::current`). `None` for still
+/// water.
+pub fn current_prior_of(scenario: &sim::Scenario) -> Option<baselines::ekf::CurrentPrior> {
+    scenario
+        .environment()
+        .current
+        .as_ref()
+        .map(|c| baselines::ekf::CurrentPrior {
+            mean_square_mps2: c.mean_second_moment_mps2(),
+            variation_sigma_mps: [
+                c.variation_sigma_mps,
+                c.variation_sigma_mps,
+                c.vertical_sigma_mps,
+            ],
+            correlation_time_s: c.correlation_time_s,
+        })
 }
 
 impl GtNoise {

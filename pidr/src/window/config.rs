@@ -18,6 +18,7 @@
 //! update_interval_s = 1.0
 //! r_inflation = 1.0
 //! correlation_factor = true
+//! current_state = true
 //! use_nhc = false
 //! validation_fraction = 0.2
 //! cross_fit = false
@@ -38,6 +39,7 @@
 //! | `update_interval_s` | filter update interval \[s\] | > 0 |
 //! | `r_inflation` | factor on the learned variances in the filter | >= 1 |
 //! | `correlation_factor` | also multiply them by max(1, T_int / update_interval_s), T_int the correlation time of the held-out errors ([`super::train`]) | bool |
+//! | `current_state` | carry the water current as states of the filter where the data documents its prior ([`baselines::ekf::current`]: the AUV) | bool |
 //! | `use_nhc` | also apply the non-holonomic constraint at every update (ground robots) | bool |
 //! | `validation_fraction` | the last part of every training trajectory's labelled windows, held out of the fit to calibrate the learned variances (0: no calibration) | [0, 0.5] |
 //! | `cross_fit` | calibrate instead on each training trajectory left out of a fit on the others (one more training per trajectory; the model is then fitted on all of them, nothing held out); needs two or more | bool |
@@ -84,6 +86,8 @@ pub struct WindowSpec {
     pub r_inflation: f64,
     /// The correlation factor on the learned variances in the filter.
     pub correlation_factor: bool,
+    /// Water-current states in the filter where the data documents the current's prior.
+    pub current_state: bool,
     /// Non-holonomic constraint beside the learned velocity.
     pub use_nhc: bool,
     /// Held-out fraction of each training trajectory's labelled windows.
@@ -112,6 +116,7 @@ impl Default for WindowSpec {
             update_interval_s: 1.0,
             r_inflation: 1.0,
             correlation_factor: true,
+            current_state: true,
             use_nhc: false,
             validation_fraction: 0.2,
             cross_fit: false,
@@ -317,6 +322,11 @@ impl WindowConfig {
     /// Whether the filters apply the correlation factor to the learned variances.
     pub fn correlation_factor(&self) -> bool {
         self.spec.correlation_factor
+    }
+    /// Whether the filter carries the water current as states where the data documents its
+    /// prior.
+    pub fn current_state(&self) -> bool {
+        self.spec.current_state
     }
     /// Held-out fraction of each training trajectory's labelled windows.
     pub fn validation_fraction(&self) -> f64 {

@@ -3,7 +3,10 @@
 //! velocity and its learned variance ([`baselines::ekf::BodyVelocity`], R = r_inflation
 //! diag(k_c sigma_c^2), k_c = max(1, T_int,c / update_interval_s) the correlation factor the
 //! training measured, [`WindowModel::correlation_factor`]); optionally with the
-//! non-holonomic constraint at the same epochs.
+//! non-holonomic constraint at the same epochs. Where the data documents a water current
+//! (`with_current`, `[window] current_state`), the filter carries it as states
+//! ([`baselines::ekf::current`]): the network's velocity, like the NHC, is then a velocity
+//! through the water.
 //!
 //! Before the first full window (the first `window_s` of the run) the filter only predicts.
 //! The network reads the same IMU samples the filter integrates, and consecutive windows
@@ -14,7 +17,9 @@
 
 use super::model::{VelocityEstimate, WindowModel};
 use crate::error::Result;
-use baselines::ekf::{BodyVelocity, ErrorStateEkf, FilterParams, NonHolonomic};
+use baselines::ekf::{
+    BodyVelocity, CurrentEkf, CurrentPrior, ErrorStateEkf, FilterParams, NonHolonomic,
+};
 use nalgebra::{Matrix3, Vector3};
 use nav::{ImuSample, Navigator, PoseSample, Trajectory};
 use std::sync::Arc;
@@ -38,6 +43,7 @@ pub struct WindowEkf {
     model: Arc<WindowModel>,
     filter: FilterParams,
     nhc: Option<NonHolonomic>,
+    current: Option<CurrentPrior>,
     last: Option<WindowRun>,
 }
 
@@ -51,8 +57,16 @@ impl WindowEkf {
             model,
             filter,
             nhc,
+            current: None,
             last: None,
         }
+    }
+
+    /// The filter with water-current states of prior `prior` ([`baselines::ekf::current`]),
+    /// when the model's configuration asks for them (`current_state`); `None`: still water.
+    pub fn with_current(mut self, prior: Option<CurrentPrior>) -> Self {
+        self.current = prior.filter(|_| self.model.config().current_state());
+        self
     }
 
     /// What the filter did on the last run.
@@ -82,10 +96,11 @@ impl WindowEkf {
         let estimates = self.model.predict_at(imu, &self.update_epochs(imu))?;
         let inflation = self.model.config().r_inflation();
         let correlation = self.model.correlation_factor();
-        let mut ekf = ErrorStateEkf::new(self.filter, initial, imu[0].t);
+        let mut ekf = CurrentEkf::new(self.filter, initial, imu[0].t, self.current)
+            .map_err(super::super::pidr_ekf::from_baselines)?;
         let mut out = Vec::with_capacity(imu.len());
-        out.push(ekf.pose());
-        observe(0, &ekf)?;
+        out.push(ekf.ekf().pose());
+        observe(0, ekf.ekf())?;
         let mut run = WindowRun {
             estimates: estimates.clone(),
             nis: Vec::with_capacity(estimates.len()),
@@ -102,16 +117,16 @@ impl WindowEkf {
                     }))),
                 };
                 let outcome = ekf
-                    .update(&z, None)
+                    .update_through_water(&z, None)
                     .map_err(super::super::pidr_ekf::from_baselines)?;
                 run.nis.push(outcome.nis);
                 if let Some(nhc) = &self.nhc {
-                    ekf.update(nhc, None)
+                    ekf.update_through_water(nhc, None)
                         .map_err(super::super::pidr_ekf::from_baselines)?;
                 }
             }
-            out.push(ekf.pose());
-            observe(k, &ekf)?;
+            out.push(ekf.ekf().pose());
+            observe(k, ekf.ekf())?;
         }
         self.last = Some(run);
         Ok(out)

@@ -30,7 +30,7 @@ use super::spectral::{check_components, SpectralProcess, NODES_PER_PERIOD};
 use super::tabulated::Tabulated;
 use crate::validate::invalid;
 use crate::Result;
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 use nav::units::DEG;
 use nav::validate::{in_range, non_negative, positive};
 use rand::Rng;
@@ -140,6 +140,29 @@ impl CurrentSpec {
         Ok(self.clone())
     }
 
+    /// The second moment E[c_0 c_0^T] of the mean current over runs, NED [m^2/s^2], in closed
+    /// form: E[m^2] = (a^2 + a b + b^2) / 3 for a magnitude uniform on [a, b], times the
+    /// moments of (cos, sin) of a direction uniform on [d_0, d_1], e.g.
+    /// E[cos^2] = 1/2 + (sin 2 d_1 - sin 2 d_0) / (4 (d_1 - d_0)). A filter that carries the
+    /// current as a state takes it as its prior (`baselines::ekf::current`).
+    pub fn mean_second_moment_mps2(&self) -> Matrix3<f64> {
+        let [a, b] = self.speed_mps;
+        let m2 = (a * a + a * b + b * b) / 3.0;
+        let (d0, d1) = (self.direction_deg[0] * DEG, self.direction_deg[1] * DEG);
+        let w = d1 - d0;
+        let (cc, ss, cs) = if w.abs() < 1e-12 {
+            (d0.cos().powi(2), d0.sin().powi(2), d0.cos() * d0.sin())
+        } else {
+            let s2 = ((2.0 * d1).sin() - (2.0 * d0).sin()) / (4.0 * w);
+            (
+                0.5 + s2,
+                0.5 - s2,
+                (d1.sin().powi(2) - d0.sin().powi(2)) / (2.0 * w),
+            )
+        };
+        Matrix3::new(cc, cs, 0.0, cs, ss, 0.0, 0.0, 0.0, 0.0) * m2
+    }
+
     /// Draws one run's current. The draws, in this order: magnitude, direction, then the
     /// north, east and down variations (each `components` frequency-phase pairs; a zero sigma
     /// draws nothing).
@@ -226,4 +249,36 @@ mod tests {
         // the doc's numbers are the defaults' literals: equal to the last bit
         crate::doc_check::assert_doc_matches("current", &doc["current"], &code, 0.0);
     }
+
+    #[test]
+    fn the_mean_current_second_moment_matches_its_draws() {
+        use rand::SeedableRng;
+        for spec in [
+            CurrentSpec::default(),
+            CurrentSpec {
+                speed_mps: [0.1, 0.4],
+                direction_deg: [20.0, 110.0],
+                ..CurrentSpec::default()
+            },
+            CurrentSpec {
+                speed_mps: [0.2, 0.2],
+                direction_deg: [45.0, 45.0],
+                ..CurrentSpec::default()
+            },
+        ] {
+            let mut rng = rand::rngs::StdRng::seed_from_u64(7);
+            let n = 20_000;
+            let mut sample = Matrix3::zeros();
+            for _ in 0..n {
+                let c = spec.draw(&mut rng).mean_n;
+                sample += c * c.transpose() / n as f64;
+            }
+            let exact = spec.mean_second_moment_mps2();
+            assert!(
+                (sample - exact).abs().max() < 0.03 * exact.abs().max(),
+                "{sample} against {exact}"
+            );
+        }
+    }
+
 }
