@@ -95,6 +95,13 @@ pub struct TrajectoryEntry {
     /// more certain than it, and their NEES is taken against P plus it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reference_sigma_m: Option<f64>,
+    /// The prior of the water current of a recording that has none in a `scenario.toml` (a
+    /// real AUV mission: its magnitude range, direction range, slow variation and its
+    /// correlation time, the keys of a scenario's `[current]`, `sim::environment::current`);
+    /// PiDR-window-EKF carries the current as states with it. A simulated run's is in its
+    /// `scenario.toml`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub current: Option<sim::environment::CurrentSpec>,
 }
 
 /// The IMU figures of a recording, in the units of their names.
@@ -248,6 +255,12 @@ impl DatasetFile {
                 file.platform
             );
         }
+        for t in &file.trajectories {
+            if let Some(c) = &t.current {
+                c.check("current")
+                    .with_context(|| format!("{}: trajectory {}", path.display(), t.name))?;
+            }
+        }
         Ok(file)
     }
 
@@ -271,5 +284,61 @@ impl DatasetFile {
     /// The trajectory names, in file order.
     pub fn names(&self) -> Vec<String> {
         self.trajectories.iter().map(|t| t.name.clone()).collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const ENTRY: &str = r#"
+name = "mission"
+platform = "auv"
+description = "a recording"
+run = 0
+splits = []
+
+[[trajectories]]
+name = "M1"
+dir = "m1"
+scenario = "imported"
+scenario_seed = 0
+imu = "dot"
+imu_file = "m1/imu.csv"
+lever_arm_m = [0.0, 0.0, 0.0]
+mounting_deg = [0.0, 0.0, 0.0]
+imu_rate_hz = 100.0
+gt_rate_hz = 1.0
+duration_s = 600.0
+earth_model = "flat"
+"#;
+
+    #[test]
+    fn a_recordings_current_prior_is_read_and_checked() {
+        let dir = tempfile::tempdir().unwrap();
+        let write = |extra: &str| {
+            std::fs::write(dir.path().join(DATASET_FILE), format!("{ENTRY}{extra}")).unwrap();
+        };
+        write("");
+        assert!(DatasetFile::read(dir.path()).unwrap().trajectories[0]
+            .current
+            .is_none());
+        write("[trajectories.current]\nspeed_mps = [0.0, 0.2]\ncorrelation_time_s = 900.0\n");
+        let c = DatasetFile::read(dir.path()).unwrap().trajectories[0]
+            .current
+            .clone()
+            .unwrap();
+        assert_eq!((c.speed_mps, c.correlation_time_s), ([0.0, 0.2], 900.0));
+        let prior = crate::vocabulary::record::current_prior(&c);
+        // E[m^2] / 2 per horizontal axis for a uniform direction: 0.04 / 3 / 2
+        assert!((prior.mean_square_mps2[(0, 0)] - 0.04 / 6.0).abs() < 1e-12);
+        write("[trajectories.current]\nspeed_mps = [0.3, 0.1]\n");
+        let e = format!("{:#}", DatasetFile::read(dir.path()).unwrap_err());
+        assert!(
+            e.contains("trajectory M1")
+                && e.contains("current.speed_mps")
+                && e.contains("min <= max"),
+            "{e}"
+        );
     }
 }

@@ -82,6 +82,7 @@ pub fn write_dataset(
             imu_figures: None,
             import: None,
             reference_sigma_m: None,
+            current: None,
         });
     }
     let file = crate::dataset_dir::DatasetFile {

@@ -155,9 +155,11 @@ pub fn records_from_dir(
                     (None, Some(sigma)) => Some(GtNoise::position_only(sigma)),
                     (None, None) => None,
                 },
-                current: scenario
-                    .as_ref()
-                    .and_then(crate::vocabulary::record::current_prior_of),
+                current: match (&scenario, &t.current) {
+                    (Some(s), _) => crate::vocabulary::record::current_prior_of(s),
+                    (None, Some(c)) => Some(crate::vocabulary::record::current_prior(c)),
+                    (None, None) => None,
+                },
                 scored_against_gt: !noise_free,
             })
         })

@@ -53,6 +53,7 @@ pub fn write_dataset(
             imu_figures: rec.figures.clone(),
             import: Some(rec.facts.clone()),
             reference_sigma_m: rec.reference_sigma_m,
+            current: None,
         });
         lines.push(summary(name, rec));
     }

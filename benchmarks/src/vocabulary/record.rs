@@ -64,19 +64,21 @@ pub struct GtNoise {
 /// slow variation's sigmas and correlation time (`sim::environment::current`). `None` for still
 /// water.
 pub fn current_prior_of(scenario: &sim::Scenario) -> Option<baselines::ekf::CurrentPrior> {
-    scenario
-        .environment()
-        .current
-        .as_ref()
-        .map(|c| baselines::ekf::CurrentPrior {
-            mean_square_mps2: c.mean_second_moment_mps2(),
-            variation_sigma_mps: [
-                c.variation_sigma_mps,
-                c.variation_sigma_mps,
-                c.vertical_sigma_mps,
-            ],
-            correlation_time_s: c.correlation_time_s,
-        })
+    scenario.environment().current.as_ref().map(current_prior)
+}
+
+/// The prior of a current of distribution `c` (a scenario's `[current]`, or a recording's in
+/// its dataset entry).
+pub fn current_prior(c: &sim::environment::CurrentSpec) -> baselines::ekf::CurrentPrior {
+    baselines::ekf::CurrentPrior {
+        mean_square_mps2: c.mean_second_moment_mps2(),
+        variation_sigma_mps: [
+            c.variation_sigma_mps,
+            c.variation_sigma_mps,
+            c.vertical_sigma_mps,
+        ],
+        correlation_time_s: c.correlation_time_s,
+    }
 }
 
 impl GtNoise {
