@@ -98,6 +98,19 @@ pub struct UpdateOutcome {
     pub accepted: bool,
 }
 
+/// A filter's position against a reference: the error (estimate minus reference), the
+/// covariance it is judged by (P plus the reference's noise) and the NEES of the one by the
+/// other.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PositionCheck {
+    /// NEES (3 dof).
+    pub nees: f64,
+    /// Position error north, east, down \[m\].
+    pub error_m: Vector3<f64>,
+    /// Its covariance [m^2].
+    pub covariance_m2: nalgebra::Matrix3<f64>,
+}
+
 /// A 15-state error-state extended Kalman filter (see the module doc of [`super`]).
 #[derive(Clone, Debug)]
 pub struct ErrorStateEkf {
@@ -332,12 +345,32 @@ impl ErrorStateEkf {
         reference: &PoseSample,
         reference_var: [f64; 3],
     ) -> Result<f64> {
-        let e = self.error_against(reference, None);
+        self.position_check_against(reference, reference_var)
+            .map(|c| c.nees)
+    }
+
+    /// [`Self::nees_position_against`] with the error and the covariance it was judged by.
+    ///
+    /// # Errors
+    /// As [`Self::nees_position_against`].
+    pub fn position_check_against(
+        &self,
+        reference: &PoseSample,
+        reference_var: [f64; 3],
+    ) -> Result<PositionCheck> {
+        let e = self
+            .error_against(reference, None)
+            .fixed_rows::<3>(POS)
+            .into_owned();
         let mut c = self.p.fixed_view::<3, 3>(POS, POS).into_owned();
         for (i, v) in reference_var.iter().enumerate() {
             c[(i, i)] += v;
         }
-        nees(&e.fixed_rows::<3>(POS).into_owned(), &c, self.t())
+        Ok(PositionCheck {
+            nees: nees(&e, &c, self.t())?,
+            error_m: e,
+            covariance_m2: c,
+        })
     }
 
     /// NEES of position, velocity and attitude (9 dof) against a truth pose.

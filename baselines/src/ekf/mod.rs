@@ -68,7 +68,7 @@ pub use consistency::{
     chi_square_interval, chi_square_quantile, mean_nees_interval, nees, nis, ConsistencySummary,
 };
 pub use current::{CurrentEkf, CurrentPrior};
-pub use filter::{ErrorStateEkf, UpdateOutcome};
+pub use filter::{ErrorStateEkf, PositionCheck, UpdateOutcome};
 pub use hyperparams::{
     EkfNhcParams, EkfNhcSpec, FilterParams, FilterSpec, ImuFigures, InitialSigma, InitialSpec,
     NhcParams, NhcSpec, NoiseSpec, ZuptParams, ZuptSpec,

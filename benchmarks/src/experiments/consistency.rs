@@ -16,8 +16,26 @@
 //! time: the runs are independent, the epochs need not be. Pooling T trajectories of one
 //! protocol (their epochs matched by time since the start) averages M T independent values,
 //! with the band of M T n degrees of freedom.
+//!
+//! # The share every run has in common
+//!
+//! | symbol | meaning |
+//! |---|---|
+//! | e_m(t_k), C_m(t_k) | position error of run m at epoch t_k and the covariance it is judged by |
+//! | e_bar, C_bar | their means over the M runs |
+//! | B(t_k) | e_bar^T C_bar^-1 e_bar, the NEES of the run-averaged error |
+//!
+//! The runs repeat one trajectory, so an error that is a function of the path (a network's
+//! error on a motion it learnt badly, a constraint the path violates) is the same in every
+//! run, while IMU noise differs from run to run. For independent, consistent runs e_bar has
+//! covariance C / M, so B is chi-square(n) / M with mean n / M: the share B / ANEES is about
+//! 1 / M. A share near 1 says the filter's error at that epoch is common to all runs, an error
+//! of the path that no covariance of the noise can describe as it does (the test asks the
+//! covariance of the error given the path, and given the path that error is not random).
+//! The test reports the mean of B over the tested epochs beside the ANEES
+//! ([`common_nees`]).
 
-use crate::vocabulary::evaluation::thin;
+use crate::vocabulary::evaluation::{thin, PositionAt};
 use anyhow::{ensure, Result};
 use serde::{Deserialize, Serialize};
 
@@ -163,6 +181,43 @@ pub fn pool(
     Ok(out)
 }
 
+/// The mean over the epochs after `settle_s` (time since `t0`) that every run has of the NEES
+/// of the run-averaged position error against the runs' mean covariance (the module doc's B);
+/// `None` without such an epoch.
+///
+/// # Errors
+/// A mean covariance without a Cholesky factor (names the time).
+pub fn common_nees(runs: &[&[PositionAt]], t0: f64, settle_s: f64) -> Result<Option<f64>> {
+    use nalgebra::{Matrix3, Vector3};
+    let key = |t: f64| (t * 1e6).round() as i64;
+    let Some((first, rest)) = runs.split_first() else {
+        return Ok(None);
+    };
+    let maps: Vec<std::collections::BTreeMap<i64, &PositionAt>> = rest
+        .iter()
+        .map(|r| r.iter().map(|p| (key(p.t), p)).collect())
+        .collect();
+    let m = runs.len() as f64;
+    let mut sum = 0.0;
+    let mut count = 0usize;
+    for p in first.iter().filter(|p| p.t - t0 >= settle_s) {
+        let k = key(p.t);
+        let Some(others) = maps.iter().map(|m| m.get(&k)).collect::<Option<Vec<_>>>() else {
+            continue;
+        };
+        let (mut e, mut c) = (p.check.error_m, p.check.covariance_m2);
+        for o in others {
+            e += o.check.error_m;
+            c += o.check.covariance_m2;
+        }
+        let (e, c): (Vector3<f64>, Matrix3<f64>) = (e / m, c / m);
+        let b = baselines::ekf::nees(&e, &c, p.t)?;
+        sum += b;
+        count += 1;
+    }
+    Ok((count > 0).then(|| sum / count as f64))
+}
+
 /// One filter's Monte Carlo test on one trajectory (or pooled over a protocol's).
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct McConsistency {
@@ -182,6 +237,11 @@ pub struct McConsistency {
     pub nees: Option<McSeries>,
     /// The NIS of the filter's updates.
     pub nis: Option<McSeries>,
+    /// Mean over the tested epochs of the NEES of the run-averaged position error
+    /// ([`common_nees`]; the pooled row: the mean over its trajectories): n / M for
+    /// independent consistent runs, the ANEES itself for an error every run shares.
+    #[serde(default)]
+    pub nees_common: Option<f64>,
     /// Why a statistic could not be tested, if one could not.
     #[serde(default)]
     pub note: Option<String>,
@@ -269,6 +329,60 @@ mod tests {
         assert_eq!(s.values_per_epoch, 20);
         let shifted: Vec<(f64, Vec<f64>)> = a.iter().map(|(t, v)| (t + 0.5, v.clone())).collect();
         assert!(pool(&[a, shifted], 1e-3).is_err());
+    }
+
+    /// M runs of `n` epochs at 1 Hz whose position error is `bias` plus unit normal noise,
+    /// judged by `sigma^2 I`.
+    fn checks(m: usize, n: usize, bias: f64, sigma: f64, seed: u64) -> Vec<Vec<PositionAt>> {
+        use rand::Rng;
+        use rand_distr::StandardNormal;
+        let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
+        (0..m)
+            .map(|_| {
+                (0..n)
+                    .map(|k| {
+                        let e = nalgebra::Vector3::from_fn(|_, _| {
+                            bias + rng.sample::<f64, _>(StandardNormal)
+                        });
+                        let c = nalgebra::Matrix3::identity() * sigma * sigma;
+                        PositionAt {
+                            t: 100.0 + k as f64,
+                            check: baselines::ekf::PositionCheck {
+                                nees: e.dot(&e) / (sigma * sigma),
+                                error_m: e,
+                                covariance_m2: c,
+                            },
+                        }
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_common_share_is_one_over_m_for_independent_runs_and_near_one_for_a_shared_error() {
+        let share = |runs: &[Vec<PositionAt>]| {
+            let refs: Vec<&[PositionAt]> = runs.iter().map(Vec::as_slice).collect();
+            let b = common_nees(&refs, 100.0, 10.0).unwrap().unwrap();
+            let nees: f64 = runs
+                .iter()
+                .flat_map(|r| r.iter().skip(10))
+                .map(|p| p.check.nees)
+                .sum::<f64>()
+                / (runs.len() * (runs[0].len() - 10)) as f64;
+            b / nees
+        };
+        // consistent and independent: B averages 3 / 20, the ANEES 3
+        let s = share(&checks(20, 1000, 0.0, 1.0, 11));
+        assert!((s - 0.05).abs() < 0.01, "{s}");
+        // the same 3 m error in every run, noise of 1 m, a covariance of (1 m)^2: the ANEES
+        // is 3 (1 + 9) = 30, B about 27 + 0.15
+        let s = share(&checks(20, 1000, 3.0, 1.0, 12));
+        assert!(s > 0.85, "{s}");
+        // nothing after the settling time
+        let r = checks(3, 5, 0.0, 1.0, 13);
+        let refs: Vec<&[PositionAt]> = r.iter().map(Vec::as_slice).collect();
+        assert_eq!(common_nees(&refs, 100.0, 10.0).unwrap(), None);
     }
 
     #[test]

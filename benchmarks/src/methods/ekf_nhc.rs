@@ -104,7 +104,7 @@ pub fn run_ekf_nhc(
     let mut nees = NeesAtReference::new(rec);
     let est = filter
         .run_observed(&rec.imu, &rec.initial(), |k, ekf| {
-            nees.observe(k, |truth, var| ekf.nees_position_against(truth, var))
+            nees.observe(k, |truth, var| ekf.position_check_against(truth, var))
         })
         .with_context(|| format!("{} on {}", names::EKF_NHC, rec.name))?;
     let mut e = score(names::EKF_NHC, rec, &est)?;
@@ -113,7 +113,7 @@ pub fn run_ekf_nhc(
         .iter()
         .map(|u| [u.t, u.nis])
         .collect();
-    e.consistency = Some(FilterConsistency::of(nees.series, nis, 2)?);
+    e.consistency = Some(FilterConsistency::of(nees, nis, 2)?);
     Ok(e)
 }
 

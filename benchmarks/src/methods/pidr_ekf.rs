@@ -174,7 +174,7 @@ pub fn run_pidr_ekf(
     let est = filter
         .run_observed(&rec.imu, &rec.initial(), |k, ekf| {
             nees.observe(k, |truth, var| {
-                ekf.nees_position_against(truth, var)
+                ekf.position_check_against(truth, var)
                     .map_err(pidr::pidr_ekf::from_baselines)
             })
         })
@@ -184,6 +184,6 @@ pub fn run_pidr_ekf(
         .last_run()
         .map(|r| (r.updates.iter().map(|u| [u.t, u.nis]).collect(), r.dof))
         .unwrap_or_default();
-    e.consistency = Some(FilterConsistency::of(nees.series, nis, dof)?);
+    e.consistency = Some(FilterConsistency::of(nees, nis, dof)?);
     Ok(e)
 }

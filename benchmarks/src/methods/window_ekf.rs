@@ -84,7 +84,7 @@ pub fn run_window_ekf(
     let est = f
         .run_observed(&rec.imu, &rec.initial(), |k, ekf| {
             nees.observe(k, |truth, var| {
-                ekf.nees_position_against(truth, var)
+                ekf.position_check_against(truth, var)
                     .map_err(pidr::pidr_ekf::from_baselines)
             })
         })
@@ -100,7 +100,7 @@ pub fn run_window_ekf(
                 .collect()
         })
         .unwrap_or_default();
-    e.consistency = Some(FilterConsistency::of(nees.series, nis, 3)?);
+    e.consistency = Some(FilterConsistency::of(nees, nis, 3)?);
     Ok(e)
 }
 

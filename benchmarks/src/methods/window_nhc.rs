@@ -100,7 +100,7 @@ pub fn run_window_nhc(
     let est = f
         .run_observed(&rec.imu, &rec.initial(), |k, ekf| {
             nees.observe(k, |truth, var| {
-                ekf.nees_position_against(truth, var)
+                ekf.position_check_against(truth, var)
                     .map_err(pidr::pidr_ekf::from_baselines)
             })
         })
@@ -116,7 +116,7 @@ pub fn run_window_nhc(
                 .collect()
         })
         .unwrap_or_default();
-    e.consistency = Some(FilterConsistency::of(nees.series, nis, 1)?);
+    e.consistency = Some(FilterConsistency::of(nees, nis, 1)?);
     Ok(e)
 }
 

@@ -103,6 +103,20 @@ pub struct FilterConsistency {
     /// (t \[s\], NIS) of every update, for the Monte Carlo test; not stored.
     #[serde(skip)]
     pub nis_series: Vec<[f64; 2]>,
+    /// The position error and its covariance at every reference epoch of `nees_series` (in
+    /// its order), for the Monte Carlo test's share of the NEES common to all runs; not
+    /// stored.
+    #[serde(skip)]
+    pub position_checks: Vec<PositionAt>,
+}
+
+/// A filter's position error and the covariance it is judged by, at one reference epoch.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PositionAt {
+    /// Time \[s\].
+    pub t: f64,
+    /// The error and its covariance.
+    pub check: baselines::ekf::PositionCheck,
 }
 
 impl FilterConsistency {
@@ -111,13 +125,16 @@ impl FilterConsistency {
     ///
     /// # Errors
     /// A non-finite value.
-    pub fn of(nees: Vec<[f64; 2]>, nis: Vec<[f64; 2]>, nis_dof: usize) -> Result<Self> {
+    pub fn of(nees: NeesAtReference, nis: Vec<[f64; 2]>, nis_dof: usize) -> Result<Self> {
         let values = |s: &[[f64; 2]]| s.iter().map(|p| p[1]).collect::<Vec<_>>();
+        let checks = nees.checks;
+        let nees: Vec<[f64; 2]> = checks.iter().map(|c| [c.t, c.check.nees]).collect();
         Ok(Self {
             nees_position: Statistic::of(&values(&nees), 3)?,
             nis: Statistic::of(&values(&nis), nis_dof.max(1))?,
             nees_series: nees,
             nis_series: nis,
+            position_checks: checks,
         })
     }
 }
@@ -131,8 +148,8 @@ pub struct NeesAtReference<'a> {
     index: Vec<Option<usize>>,
     /// The reference's position variances [m^2] (zero for a noise-free truth).
     reference_var: [f64; 3],
-    /// (t \[s\], NEES) so far.
-    pub series: Vec<[f64; 2]>,
+    /// The checks so far, one per reference epoch reached.
+    checks: Vec<PositionAt>,
 }
 
 impl<'a> NeesAtReference<'a> {
@@ -145,24 +162,30 @@ impl<'a> NeesAtReference<'a> {
                 (true, Some(n)) => n.position_m.map(|s| s * s),
                 _ => [0.0; 3],
             },
-            series: Vec::new(),
+            checks: Vec::new(),
         }
     }
 
-    /// At IMU epoch `k`: when it is a reference epoch, `nees(reference, variances)` is kept
-    /// (the reference pose and its position variances, to be added to P).
+    /// At IMU epoch `k`: when it is a reference epoch, `check(reference, variances)` is kept
+    /// (the reference pose and its position variances, to be added to P;
+    /// [`baselines::ekf::ErrorStateEkf::position_check_against`]).
     ///
     /// # Errors
-    /// The error of `nees`.
+    /// The error of `check`.
     pub fn observe<E>(
         &mut self,
         k: usize,
-        nees: impl FnOnce(&PoseSample, [f64; 3]) -> std::result::Result<f64, E>,
+        check: impl FnOnce(
+            &PoseSample,
+            [f64; 3],
+        ) -> std::result::Result<baselines::ekf::PositionCheck, E>,
     ) -> std::result::Result<(), E> {
         if let Some(j) = self.index.get(k).copied().flatten() {
             let truth = &self.rec.truth_at_gt[j];
-            self.series
-                .push([truth.t, nees(truth, self.reference_var)?]);
+            self.checks.push(PositionAt {
+                t: truth.t,
+                check: check(truth, self.reference_var)?,
+            });
         }
         Ok(())
     }

@@ -13,7 +13,8 @@ use super::common::{split_records, StudyContext};
 use super::protocols::{unseen_robot_records, VIB_ROBOT_GROUP, VIB_UNSEEN_GROUP};
 use crate::data::simulated::load_trajectories;
 use crate::experiments::consistency::{
-    common_epochs, pool, test_epochs, McConsistency, McSeries, MonteCarlo, BAND_PROBABILITY, POOLED,
+    common_epochs, common_nees, pool, test_epochs, McConsistency, McSeries, MonteCarlo,
+    BAND_PROBABILITY, POOLED,
 };
 use crate::experiments::results::PartResults;
 use crate::experiments::study::Study;
@@ -345,11 +346,14 @@ fn rows_of(
         prmse_m,
         nees: None,
         nis: None,
+        nees_common: None,
         note: None,
     };
     let mut rows = Vec::new();
     // per statistic: every trajectory's matched epochs (all runs succeeded), and the dof
     let mut pooled: [(Vec<Matched>, Option<usize>); 2] = Default::default();
+    // every trajectory's common NEES (all runs succeeded)
+    let mut pooled_common: Vec<f64> = Vec::new();
     for (j, rec) in first.iter().enumerate() {
         let t0 = rec.imu.first().map_or(0.0, |s| s.t);
         let mut failed = Vec::new();
@@ -380,6 +384,22 @@ fn rows_of(
                     Some(Err(e)) => notes.push(format!("{}: {e:#}", stat.name())),
                 }
             }
+            let checks: Vec<&[crate::vocabulary::evaluation::PositionAt]> = ok
+                .iter()
+                .filter_map(|e| e.consistency.as_ref())
+                .map(|c| c.position_checks.as_slice())
+                .collect();
+            if checks.len() == ok.len() && r.nees.is_some() {
+                match common_nees(&checks, t0, settle_s) {
+                    Ok(c) => {
+                        r.nees_common = c;
+                        if let (Some(c), true) = (c, ok.len() == runs.len()) {
+                            pooled_common.push(c);
+                        }
+                    }
+                    Err(e) => notes.push(format!("common NEES: {e:#}")),
+                }
+            }
         } else {
             notes.push(format!(
                 "{} of {} runs succeeded: nothing to average",
@@ -407,6 +427,9 @@ fn rows_of(
                 Ok(s) => set(&mut r, stat, s),
                 Err(e) => notes.push(format!("{} not pooled: {e:#}", stat.name())),
             }
+        }
+        if pooled_common.len() == first.len() {
+            r.nees_common = Some(pooled_common.iter().sum::<f64>() / first.len() as f64);
         }
         r.note = (!notes.is_empty()).then(|| notes.join("; "));
         rows.push(r);

@@ -334,6 +334,7 @@ pub(super) fn monte_carlo_table(mc: &MonteCarlo, protocol: &str) -> Option<Table
             "ANEES (3 dof): mean".into(),
             "epochs in band [%]".into(),
             "above / below [%]".into(),
+            "common to all runs [%]".into(),
             "ANIS: mean (dof)".into(),
             "NIS epochs in band [%]".into(),
         ],
@@ -359,8 +360,17 @@ pub(super) fn monte_carlo_table(mc: &MonteCarlo, protocol: &str) -> Option<Table
                     100.0 * s.above,
                     100.0 * s.below
                 )));
+                row.push(match r.nees_common {
+                    Some(c) if s.mean > 0.0 => pct(c / s.mean),
+                    _ => Cell::text("-"),
+                });
             }
-            None => row.extend([Cell::text("-"), Cell::text("-"), Cell::text("-")]),
+            None => row.extend([
+                Cell::text("-"),
+                Cell::text("-"),
+                Cell::text("-"),
+                Cell::text("-"),
+            ]),
         }
         match &r.nis {
             Some(s) => {
@@ -374,6 +384,7 @@ pub(super) fn monte_carlo_table(mc: &MonteCarlo, protocol: &str) -> Option<Table
     let band = band_note(mc);
     Some(t
         .with_note(format!("Bar-Shalom, Li and Kirubarajan (2001), section 5.4: the same trajectory simulated {} times (Monte Carlo runs {} to {}: each its own IMU errors, GT noise and environment), the NEES averaged over the runs at each reference epoch (ANEES), and the share of epochs after the first {} s at which the ANEES lies inside its two-sided {:.0} % chi-square band{band}. A consistent filter is inside at about 95 % of the epochs; above the band its covariance is too small, below too large. The networks are trained once on the study run's training trajectories.", mc.runs, mc.first_run, mc.first_run + mc.runs as u64 - 1, mc.settle_s, 100.0 * mc.probability))
+        .with_note(format!("'common to all runs': the NEES of the error averaged over the runs (against their mean covariance), as a share of the ANEES. The runs repeat one path, so an error that is a function of the path is the same in every run while the IMU noise is not: for independent consistent runs the share is about 1 / M ({:.0} % here); near 100 % the filter's error at an epoch is one all runs share, which a covariance of the noise cannot describe.", 100.0 / mc.runs.max(1) as f64))
         .with_note("'all (pooled)': every trajectory's runs averaged together at matching times since the start, with the band of M T values. The NIS is averaged at the update epochs every run shares (an update rejected by a gate still counts)."))
 }
 
