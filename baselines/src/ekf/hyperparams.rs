@@ -29,6 +29,7 @@
 //! vertical_sigma_mps = 0.02
 //! interval_s = 0.1                   # 0: every IMU sample
 //! fit_on_training = false            # true: both sigmas fitted on a benchmark's training runs (nhc_fit)
+//! use_lever_arm = true               # hold the NHC at the body reference point the record's lever arm gives
 //!
 //! [ekf-nhc.zupt]
 //! enabled = true
@@ -435,6 +436,11 @@ pub struct NhcSpec {
     /// ([`super::nhc_fit`]), starting from the configured ones; without training runs (or
     /// false) the configured sigmas hold. `pidr-window-nhc` keeps the configured sigmas.
     pub fit_on_training: bool,
+    /// Whether a benchmark holds the NHC at the body reference point rather than at the IMU,
+    /// with the lever arm (and mounting) its record states: the reference point of a
+    /// simulated run, a recording's map's `lever_arm_m`. A wheeled vehicle has no sideways
+    /// velocity at its axles; an IMU away from them has, in every turn.
+    pub use_lever_arm: bool,
 }
 
 impl Default for NhcSpec {
@@ -444,6 +450,7 @@ impl Default for NhcSpec {
             vertical_sigma_mps: 0.02,
             interval_s: 0.1,
             fit_on_training: false,
+            use_lever_arm: true,
         }
     }
 }
@@ -546,6 +553,7 @@ pub struct NhcParams {
     vertical_sigma: f64,
     interval: f64,
     fit_on_training: bool,
+    use_lever_arm: bool,
 }
 
 impl NhcParams {
@@ -564,6 +572,11 @@ impl NhcParams {
     /// Whether a benchmark fits the sigmas on its training runs ([`super::nhc_fit`]).
     pub fn fit_on_training(&self) -> bool {
         self.fit_on_training
+    }
+    /// Whether a benchmark holds the NHC at the body reference point its record's lever arm
+    /// gives.
+    pub fn use_lever_arm(&self) -> bool {
+        self.use_lever_arm
     }
 }
 
@@ -632,7 +645,7 @@ pub struct EkfNhcParams {
     filter: FilterParams,
     nhc: NhcParams,
     zupt: Option<ZuptParams>,
-    nhc_lever_arm_m: f64,
+    nhc_imu_from_point_m: [f64; 3],
 }
 
 impl EkfNhcParams {
@@ -654,20 +667,30 @@ impl EkfNhcParams {
         self.filter = filter;
         self
     }
-    /// The distance L \[m\] the IMU sits ahead of the point whose lateral and vertical
-    /// velocity the NHC holds at zero (the rear axle of a car): the NHC then holds
-    /// v^b_y - L w_z and v^b_z + L w_y at zero (`measurement::NonHolonomicAt`). 0 (the
-    /// default): the NHC at the IMU.
-    pub fn nhc_lever_arm_m(&self) -> f64 {
-        self.nhc_lever_arm_m
+    /// r \[m\]: the IMU's position relative to the point whose lateral and vertical velocity
+    /// the NHC holds at zero, in the IMU's axes: the NHC then holds rows 2 and 3 of
+    /// v^b - w x r at zero (`measurement::NonHolonomicAt`). Zero (the default): the NHC at the
+    /// IMU.
+    pub fn nhc_imu_from_point_m(&self) -> [f64; 3] {
+        self.nhc_imu_from_point_m
     }
-    /// These parameters with the NHC's lever arm `lever_arm_m` and lateral sigma
-    /// `lateral_sigma` [m/s] (fitted on training runs, say); the rest stays.
+    /// These parameters with the NHC at the point the IMU sits at `imu_from_point_m` from
+    /// (IMU axes \[m\]: a record's lever arm from the body reference point); the rest stays.
+    ///
+    /// # Errors
+    /// A non-finite component.
+    pub fn with_nhc_lever_arm(mut self, imu_from_point_m: [f64; 3]) -> Result<Self> {
+        self.nhc_imu_from_point_m = validate::finite3("ekf-nhc.nhc.lever_arm_m", imu_from_point_m)?;
+        Ok(self)
+    }
+    /// These parameters with the NHC's point a further `lever_arm_m` \[m\] behind along body x
+    /// (the fitted distance of the IMU's reference ahead of the rear axle) and the lateral
+    /// sigma `lateral_sigma` [m/s] (fitted on training runs, say); the rest stays.
     ///
     /// # Errors
     /// A non-finite lever arm or a sigma that is not finite and > 0.
     pub fn with_nhc_fit(mut self, lever_arm_m: f64, lateral_sigma: f64) -> Result<Self> {
-        self.nhc_lever_arm_m = validate::finite("ekf-nhc.nhc.lever_arm_m", lever_arm_m)?;
+        self.nhc_imu_from_point_m[0] += validate::finite("ekf-nhc.nhc.lever_arm_m", lever_arm_m)?;
         self.nhc.lateral_sigma =
             validate::positive("ekf-nhc.nhc.lateral_sigma_mps", lateral_sigma)?;
         Ok(self)
@@ -725,6 +748,7 @@ impl EkfNhcSpec {
                 Interval::closed(0.0, 60.0),
             )?,
             fit_on_training: n.fit_on_training,
+            use_lever_arm: n.use_lever_arm,
         };
         let zupt = ZuptParams {
             sigma: validate::positive("ekf-nhc.zupt.sigma_mps", z.sigma_mps)?,
@@ -774,7 +798,7 @@ impl EkfNhcSpec {
             filter: self.filter.validate("ekf-nhc.filter")?,
             nhc,
             zupt: z.enabled.then_some(zupt),
-            nhc_lever_arm_m: 0.0,
+            nhc_imu_from_point_m: [0.0; 3],
         })
     }
 }

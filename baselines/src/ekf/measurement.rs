@@ -6,7 +6,7 @@
 //! |---|---|---|---|
 //! | [`NonHolonomic`] | 2 | body lateral and vertical velocity = 0 | VEL: rows 2, 3 of C_n^b; ATT: rows 2, 3 of C_n^b [v^n x] |
 //! | [`BodyVelocity`] | 3 | body-frame velocity v^b (a learned or sensed velocity) | VEL: C_n^b; ATT: C_n^b [v^n x] |
-//! | [`NonHolonomicAt`] | 2 | the NHC at a point L behind the IMU: v^b_y - L w_z = 0, v^b_z + L w_y = 0 | as [`NonHolonomic`] (w is the measured rate) |
+//! | [`NonHolonomicAt`] | 2 | the NHC at a point the IMU sits at r from (body axes): rows 2, 3 of v^b - w x r = 0 (r = (L, 0, 0): v^b_y - L w_z = 0, v^b_z + L w_y = 0) | as [`NonHolonomic`] (w is the measured rate) |
 //! | [`ForwardSpeed`] | 1 | body forward velocity v^b_x (a learned speed beside the NHC) | VEL: row 1 of C_n^b; ATT: row 1 of C_n^b [v^n x] |
 //! | [`ZeroVelocity`] | 3 | v^n = 0 | VEL: I |
 //! | [`PositionMeasurement`] | 3 | p^n | POS: I |
@@ -106,17 +106,16 @@ impl MeasurementModel<3> for BodyVelocity {
     }
 }
 
-/// The non-holonomic constraint at a point L \[m\] behind the IMU along body x (the rear
-/// axle of a car whose IMU sits ahead of it): there v^b + w x (-L, 0, 0) has no lateral or
-/// vertical component, so the IMU's own lateral velocity is L w_z and its vertical one -L w_y.
-/// The rate w is the measured one (its error enters through the gyro bias, second order here).
-/// L = 0 is [`NonHolonomic`].
+/// The non-holonomic constraint at a point the IMU sits at r from (the body reference point
+/// of a robot whose IMU is mounted off it, the rear axle of a car whose IMU sits ahead of it):
+/// that point moves with v^b - w x r, whose lateral and vertical components are zero. The
+/// rate w is the measured one (its error enters through the gyro bias, second order here).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NonHolonomicAt {
     /// The NHC's sigmas.
     pub nhc: NonHolonomic,
-    /// L \[m\]: how far the IMU sits ahead of the constrained point.
-    pub lever_arm_m: f64,
+    /// r \[m\]: the IMU's position relative to the constrained point, body (IMU) axes.
+    pub imu_from_point_m: [f64; 3],
     /// The body rate at the epoch [rad/s].
     pub w_b: [f64; 3],
 }
@@ -128,8 +127,9 @@ impl MeasurementModel<2> for NonHolonomicAt {
 
     fn linearize(&self, nominal: &Nominal) -> Measurement<2> {
         let mut m = self.nhc.linearize(nominal);
-        m.innovation[0] -= self.lever_arm_m * self.w_b[2];
-        m.innovation[1] += self.lever_arm_m * self.w_b[1];
+        let w_x_r = Vector3::from(self.w_b).cross(&Vector3::from(self.imu_from_point_m));
+        m.innovation[0] -= w_x_r.y;
+        m.innovation[1] -= w_x_r.z;
         m
     }
 }
@@ -361,7 +361,7 @@ mod tests {
         };
         let at = NonHolonomicAt {
             nhc,
-            lever_arm_m: 0.3,
+            imu_from_point_m: [0.3, 0.0, 0.0],
             w_b: [0.0, 0.2, 0.5],
         };
         check_jacobian(&at);
@@ -371,6 +371,16 @@ mod tests {
         // a body turning at w_z with its rear axle still: the IMU L ahead moves sideways at
         // L w_z, which the constraint at the axle accepts (zero innovation)
         assert_eq!(a.h, b.h);
+        // an IMU to the side and above: rolling at w_x moves it sideways by -w_x r_z and
+        // vertically by w_x r_y
+        let side = NonHolonomicAt {
+            nhc,
+            imu_from_point_m: [0.0, 0.12, -0.10],
+            w_b: [0.4, 0.0, 0.0],
+        };
+        let a = side.linearize(&nominal());
+        assert!((a.innovation[0] - (b.innovation[0] - 0.04)).abs() < 1e-15);
+        assert!((a.innovation[1] - (b.innovation[1] - 0.048)).abs() < 1e-15);
     }
 
     #[test]

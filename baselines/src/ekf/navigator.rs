@@ -157,14 +157,14 @@ impl EkfNhc {
                 }
             }
             if !zupt_applied && k % nhc_every == 0 {
-                let lever = self.params.nhc_lever_arm_m();
-                let m = if lever == 0.0 {
+                let lever = self.params.nhc_imu_from_point_m();
+                let m = if lever == [0.0; 3] {
                     nhc.linearize(ekf.nominal())
                 } else {
                     let w = imu[k].w_b;
                     NonHolonomicAt {
                         nhc,
-                        lever_arm_m: lever,
+                        imu_from_point_m: lever,
                         w_b: [w.x(), w.y(), w.z()],
                     }
                     .linearize(ekf.nominal())

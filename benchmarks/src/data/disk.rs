@@ -155,6 +155,13 @@ pub fn records_from_dir(
                     (None, Some(sigma)) => Some(GtNoise::position_only(sigma)),
                     (None, None) => None,
                 },
+                imu_lever_arm_m: {
+                    let [r, p, y] = t.mounting_deg.map(|a| a * nav::units::DEG);
+                    let arm = nav::Vec3::from_vector(t.lever_arm_m.into());
+                    crate::vocabulary::record::lever_arm_in_imu_axes(
+                        &sim::ideal_imu::Mounting::new(arm, r, p, y),
+                    )
+                },
                 current: match (&scenario, &t.current) {
                     (Some(s), _) => crate::vocabulary::record::current_prior_of(s),
                     (None, Some(c)) => Some(crate::vocabulary::record::current_prior(c)),

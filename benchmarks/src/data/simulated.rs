@@ -51,6 +51,7 @@ pub fn records_of(
                 drift: drift_inputs(&cfg.model, scenario, d, duration),
                 imu_figures: None,
                 gt_noise: Some(GtNoise::of_scenario(scenario.ground_truth())),
+                imu_lever_arm_m: crate::vocabulary::record::lever_arm_in_imu_axes(&cfg.mounting),
                 current: crate::vocabulary::record::current_prior_of(scenario),
                 scored_against_gt: false,
             })

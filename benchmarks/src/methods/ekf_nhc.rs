@@ -36,7 +36,9 @@ pub const EKF_NHC: MethodInfo = MethodInfo {
 };
 
 /// The EKF-NHC parameters for a record: the config's, with a recording's own IMU figures (an
-/// imported log's `[trajectories.imu_figures]`) replacing the configured noise and bias.
+/// imported log's `[trajectories.imu_figures]`) replacing the configured noise and bias, and
+/// (with `nhc.use_lever_arm`) the NHC held at the body reference point of the record's lever
+/// arm.
 ///
 /// # Errors
 /// Figures the filter cannot take (named).
@@ -49,7 +51,12 @@ pub fn ekf_nhc_params(
         Some(f) => f.match_filter(p.filter())?,
         None => p.filter(),
     };
-    Ok(p.with_filter(from_reference(filter, rec)?))
+    let p = p.with_filter(from_reference(filter, rec)?);
+    Ok(if p.nhc().use_lever_arm() {
+        p.with_nhc_lever_arm(rec.imu_lever_arm_m)?
+    } else {
+        p
+    })
 }
 
 /// The NHC noise fitted on the split's training records (with the parameters of the first),

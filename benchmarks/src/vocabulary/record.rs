@@ -40,6 +40,10 @@ pub struct TrajectoryRecord {
     /// scenario's; an imported recording: its map's `reference.position_sigma_m`). The filters
     /// start from the first GT sample, so their initial sigmas are at least these.
     pub gt_noise: Option<GtNoise>,
+    /// Where the IMU sits relative to the body reference point, in the IMU's axes \[m\] (a
+    /// simulated run: its IMU's lever arm and mounting; a recording: its dataset entry's, from
+    /// the import map). EKF-NHC holds its constraint at that point.
+    pub imu_lever_arm_m: [f64; 3],
     /// The prior of the water current the record was flown in, where its dataset documents one
     /// (a simulated run: its scenario's `[current]`; an imported recording: none). A filter that
     /// measures the velocity through the water carries the current as states with this prior.
@@ -58,6 +62,12 @@ pub struct GtNoise {
     pub velocity_mps: [f64; 3],
     /// Roll, pitch, yaw \[rad\] (0 where unknown).
     pub attitude_rad: [f64; 3],
+}
+
+/// The lever arm `lever_arm_b` (body axes) of an IMU mounted with `c_imu_b` (IMU axes to
+/// body axes), in the IMU's axes.
+pub fn lever_arm_in_imu_axes(m: &sim::ideal_imu::Mounting) -> [f64; 3] {
+    (m.c_imu_b.inverse() * m.lever_arm_b).to_array()
 }
 
 /// The prior of the current a scenario draws per run: the second moment of its mean and the
