@@ -21,7 +21,7 @@
 //! The error state is the 15 of [`super`] and 6 more, the errors of c_0 and x (estimate minus
 //! truth). The current does not enter the vehicle's dynamics: the IMU senses the acceleration
 //! over ground, and the 15 states propagate as before (Phi = I + A of
-//! [`ErrorStateEkf::predict_transition`]). c_0 is constant; x decays by phi with process noise
+//! [`ErrorStateEkf::predict_with`]). c_0 is constant; x decays by phi with process noise
 //! sigma_x^2 (1 - phi^2). So the joint transition is block-diagonal and P_xc propagates as
 //! (I + A) P_xc diag(1, phi). A measurement of the velocity through the water predicts
 //! h(v - c): with the current estimate c, the innovation is y - H_v c, the attitude columns
@@ -180,13 +180,14 @@ impl CurrentEkf {
         let Some(c) = &mut self.current else {
             return self.ekf.predict(s0, s1);
         };
-        let a = self.ekf.predict_transition(s0, s1)?;
         let phi = (-(s1.t - s0.t) / c.prior.correlation_time_s).exp();
-        let mut p_xc = a.plus_identity_times(&c.p_xc);
-        for j in 3..K {
-            p_xc.column_mut(j).scale_mut(phi);
-        }
-        c.p_xc = p_xc;
+        self.ekf.predict_with(s0, s1, |a| {
+            let mut p_xc = a.plus_identity_times(&c.p_xc);
+            for j in 3..K {
+                p_xc.column_mut(j).scale_mut(phi);
+            }
+            c.p_xc = p_xc;
+        })?;
         for i in 0..K {
             for j in 0..K {
                 let f = |k: usize| if k < 3 { 1.0 } else { phi };

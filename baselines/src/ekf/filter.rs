@@ -175,22 +175,28 @@ impl ErrorStateEkf {
     /// # Errors
     /// [`Error::NonFinite`] when the nominal state or P becomes non-finite.
     pub fn predict(&mut self, s0: &ImuSample, s1: &ImuSample) -> Result<()> {
-        self.predict_transition(s0, s1).map(|_| ())
+        self.predict_with(s0, s1, |_| {})
     }
 
-    /// [`Self::predict`], returning the step's transition as A = Phi - I (for states carried
-    /// beside the 15, whose cross-covariance with them propagates as (I + A) P_xc).
+    /// [`Self::predict`], handing the step's transition A = Phi - I to `on_transition` (for
+    /// states carried beside the 15, whose cross-covariance with them propagates as
+    /// (I + A) P_xc).
     ///
     /// # Errors
     /// [`Error::NonFinite`] when the nominal state or P becomes non-finite.
-    pub fn predict_transition(&mut self, s0: &ImuSample, s1: &ImuSample) -> Result<BlockMatrix> {
+    pub fn predict_with(
+        &mut self,
+        s0: &ImuSample,
+        s1: &ImuSample,
+        on_transition: impl FnOnce(&BlockMatrix),
+    ) -> Result<()> {
         let correct = |s: &ImuSample| ImuSample {
             t: s.t,
             f_b: Vec3::from_vector(s.f_b.vector() - self.nominal.accel_bias),
             w_b: Vec3::from_vector(s.w_b.vector() - self.nominal.gyro_bias),
         };
         let inc = CompensatedIncrement::from_rates(&correct(s0), &correct(s1));
-        self.step(&inc)
+        self.step(&inc, on_transition)
     }
 
     /// Propagates over one bias-corrected compensated increment.
@@ -198,11 +204,15 @@ impl ErrorStateEkf {
     /// # Errors
     /// [`Error::NonFinite`] when the nominal state or P becomes non-finite.
     pub fn predict_increment(&mut self, inc: &CompensatedIncrement) -> Result<()> {
-        self.step(inc).map(|_| ())
+        self.step(inc, |_| {})
     }
 
-    #[inline]
-    fn step(&mut self, inc: &CompensatedIncrement) -> Result<BlockMatrix> {
+    #[inline(always)]
+    fn step(
+        &mut self,
+        inc: &CompensatedIncrement,
+        on_transition: impl FnOnce(&BlockMatrix),
+    ) -> Result<()> {
         let dt = inc.dt;
         // navigation-frame specific force over the step, resolved with the start attitude
         let f_n: Vector3<f64> = (self.nominal.c_b_n() * inc.dv).vector() / dt;
@@ -218,7 +228,8 @@ impl ErrorStateEkf {
                 t: inc.t,
             });
         }
-        Ok(a)
+        on_transition(&a);
+        Ok(())
     }
 
     /// Updates with a measurement model; `gate` is a NIS threshold above which the measurement
