@@ -160,18 +160,6 @@ impl CurrentEkf {
             .map(|c| c.estimate.fixed_rows::<3>(0).into_owned() + c.estimate.fixed_rows::<3>(3))
     }
 
-    /// The covariance of the current estimate's error [m^2/s^2] (`None` without current
-    /// states).
-    pub fn current_covariance(&self) -> Option<Matrix3<f64>> {
-        self.current.as_ref().map(|c| {
-            let p = &c.p_cc;
-            p.fixed_view::<3, 3>(0, 0)
-                + p.fixed_view::<3, 3>(3, 3)
-                + p.fixed_view::<3, 3>(0, 3)
-                + p.fixed_view::<3, 3>(3, 0)
-        })
-    }
-
     /// Propagates from rate sample `s0` to `s1`.
     ///
     /// # Errors
@@ -182,18 +170,12 @@ impl CurrentEkf {
         };
         let phi = (-(s1.t - s0.t) / c.prior.correlation_time_s).exp();
         self.ekf.predict_with(s0, s1, |a| {
-            let mut p_xc = a.plus_identity_times(&c.p_xc);
-            for j in 3..K {
-                p_xc.column_mut(j).scale_mut(phi);
-            }
-            c.p_xc = p_xc;
+            c.p_xc = a.plus_identity_times(&c.p_xc);
+            c.p_xc.fixed_columns_mut::<3>(3).scale_mut(phi);
         })?;
-        for i in 0..K {
-            for j in 0..K {
-                let f = |k: usize| if k < 3 { 1.0 } else { phi };
-                c.p_cc[(i, j)] *= f(i) * f(j);
-            }
-        }
+        // diag(1, phi) P_cc diag(1, phi)
+        let d = SVector::<f64, K>::from_fn(|i, _| if i < 3 { 1.0 } else { phi });
+        c.p_cc.component_mul_assign(&(d * d.transpose()));
         for (i, s) in c.prior.variation_sigma_mps.iter().enumerate() {
             c.p_cc[(3 + i, 3 + i)] += s * s * (1.0 - phi * phi);
         }

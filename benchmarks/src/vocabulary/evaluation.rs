@@ -97,15 +97,11 @@ pub struct FilterConsistency {
     pub nees_position: Option<Statistic>,
     /// NIS of the filter's updates (NHC: 2 dof; PiDR-EKF: its measurement dimension).
     pub nis: Option<Statistic>,
-    /// (t \[s\], position NEES) at every reference epoch, for the Monte Carlo test; not stored.
-    #[serde(skip)]
-    pub nees_series: Vec<[f64; 2]>,
     /// (t \[s\], NIS) of every update, for the Monte Carlo test; not stored.
     #[serde(skip)]
     pub nis_series: Vec<[f64; 2]>,
-    /// The position error and its covariance at every reference epoch of `nees_series` (in
-    /// its order), for the Monte Carlo test's share of the NEES common to all runs; not
-    /// stored.
+    /// The position error, its covariance and their NEES at every reference epoch, for the
+    /// Monte Carlo test (its ANEES and the share common to all runs); not stored.
     #[serde(skip)]
     pub position_checks: Vec<PositionAt>,
 }
@@ -128,14 +124,21 @@ impl FilterConsistency {
     pub fn of(nees: NeesAtReference, nis: Vec<[f64; 2]>, nis_dof: usize) -> Result<Self> {
         let values = |s: &[[f64; 2]]| s.iter().map(|p| p[1]).collect::<Vec<_>>();
         let checks = nees.checks;
-        let nees: Vec<[f64; 2]> = checks.iter().map(|c| [c.t, c.check.nees]).collect();
+        let nees: Vec<f64> = checks.iter().map(|c| c.check.nees).collect();
         Ok(Self {
-            nees_position: Statistic::of(&values(&nees), 3)?,
+            nees_position: Statistic::of(&nees, 3)?,
             nis: Statistic::of(&values(&nis), nis_dof.max(1))?,
-            nees_series: nees,
             nis_series: nis,
             position_checks: checks,
         })
+    }
+
+    /// (t \[s\], position NEES) at every reference epoch.
+    pub fn nees_series(&self) -> Vec<[f64; 2]> {
+        self.position_checks
+            .iter()
+            .map(|c| [c.t, c.check.nees])
+            .collect()
     }
 }
 

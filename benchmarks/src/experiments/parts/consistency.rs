@@ -289,11 +289,11 @@ impl Stat {
 
     /// The (t, value) series of one run, and the dof of one value (`None`: the filter
     /// reported no such statistic).
-    fn of(self, e: &Evaluation) -> Option<(&[[f64; 2]], usize)> {
+    fn of(self, e: &Evaluation) -> Option<(Vec<[f64; 2]>, usize)> {
         let c = e.consistency.as_ref()?;
         match self {
-            Stat::Nees => Some((&c.nees_series, 3)),
-            Stat::Nis => c.nis.as_ref().map(|s| (c.nis_series.as_slice(), s.dof)),
+            Stat::Nees => Some((c.nees_series(), 3)),
+            Stat::Nis => c.nis.as_ref().map(|s| (c.nis_series.clone(), s.dof)),
         }
     }
 }
@@ -310,9 +310,9 @@ fn test_stat(
     settle_s: f64,
 ) -> Option<Result<(Matched, usize, McSeries)>> {
     let dof = ok.iter().find_map(|e| stat.of(e))?.1;
-    let series: Vec<&[[f64; 2]]> = ok
+    let series: Vec<Vec<[f64; 2]>> = ok
         .iter()
-        .map(|e| stat.of(e).map_or(&[][..], |(s, _)| s))
+        .map(|e| stat.of(e).map_or_else(Vec::new, |(s, _)| s))
         .collect();
     Some(common_epochs(&series, t0).and_then(|m| {
         let s = test_epochs(&m, dof, settle_s)?;
