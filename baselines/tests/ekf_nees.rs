@@ -61,10 +61,8 @@ fn scenario() -> sim::Scenario {
 ///   and makes the vertical channel conservative);
 /// - ZUPT sigma 2 mm/s: the detector ends a stop within about 0.1 s of pulling away, by when
 ///   the simulated robot has reached 2 mm/s (its start is very smooth);
-/// - lateral NHC sigma 1 cm/s: the lateral constraint is exact too, but with 1-5 mm/s the
-///   linearised filter grows overconfident in yaw (mean 9-dof NEES 27 at 60 s with 5 mm/s; with
-///   1 mm/s the yaw term alone reaches 150), the known EKF inconsistency along an unobservable
-///   direction (absolute heading), while the default 2 cm/s is about 15 % conservative here.
+/// - lateral NHC sigma 1 cm/s: the lateral constraint is exact too; 1 mm/s is tested on its own
+///   below, with and without the observability constraint (the `[ekf-nhc]` default, on here).
 fn filter_params() -> EkfNhcParams {
     let toml = "[nhc]\nlateral_sigma_mps = 0.01\nvertical_sigma_mps = 0.001\n\
                 [zupt]\nsigma_mps = 0.002";
@@ -87,10 +85,23 @@ fn perturbed(truth: &PoseSample, params: &EkfNhcParams, rng: &mut ChaCha8Rng) ->
     }
 }
 
-#[test]
-fn ekf_nhc_nees_is_consistent_and_error_is_far_below_ins() {
+/// What one Monte Carlo of [`RUNS`] runs measured.
+struct MonteCarlo {
+    /// Mean 9-dof NEES over the runs at each of [`EPOCHS_S`].
+    means: Vec<f64>,
+    /// Its average over the epochs.
+    average: f64,
+    /// Mean position NEES (3 dof) at each epoch.
+    position: Vec<f64>,
+    /// Mean yaw NEES (1 dof) at each epoch.
+    yaw: Vec<f64>,
+    /// RMS final horizontal error of the EKF and of the plain INS \[m\].
+    ekf_rms: f64,
+    ins_rms: f64,
+}
+
+fn monte_carlo(params: EkfNhcParams) -> MonteCarlo {
     let sc = scenario();
-    let params = filter_params();
     let mut rng = ChaCha8Rng::seed_from_u64(INITIAL_ERROR_SEED);
     let rate = sc.imu_rate_hz();
     let epoch_index: Vec<usize> = EPOCHS_S
@@ -99,6 +110,7 @@ fn ekf_nhc_nees_is_consistent_and_error_is_far_below_ins() {
         .collect();
     let mut nees_sum = [0.0; EPOCHS_S.len()];
     let mut nees_pos_sum = [0.0; EPOCHS_S.len()];
+    let mut yaw_sum = [0.0; EPOCHS_S.len()];
     let (mut ekf_sq, mut ins_sq) = (0.0, 0.0);
     let mut zupts = 0;
     for run in 0..RUNS {
@@ -112,6 +124,9 @@ fn ekf_nhc_nees_is_consistent_and_error_is_far_below_ins() {
                 if let Some(j) = epoch_index.iter().position(|&e| e == k) {
                     nees_sum[j] += f.nees_navigation(&truth[k])?;
                     nees_pos_sum[j] += f.nees_position(&truth[k])?;
+                    let yaw = f.error_against(&truth[k], None)[baselines::ekf::ATT + 2];
+                    let var = f.covariance()[(baselines::ekf::ATT + 2, baselines::ekf::ATT + 2)];
+                    yaw_sum[j] += yaw * yaw / var;
                 }
                 Ok(())
             })
@@ -125,43 +140,113 @@ fn ekf_nhc_nees_is_consistent_and_error_is_far_below_ins() {
         ekf_sq += err(&est[last]).powi(2);
         ins_sq += err(&ins[last]).powi(2);
     }
-    let runs = RUNS as usize;
-    let (lo, hi) = mean_nees_interval(9, runs, MEAN_PROBABILITY).unwrap();
-    let (elo, ehi) = mean_nees_interval(9, runs, EPOCH_PROBABILITY).unwrap();
-    let ekf_rms = (ekf_sq / RUNS as f64).sqrt();
-    let ins_rms = (ins_sq / RUNS as f64).sqrt();
-    let means: Vec<f64> = nees_sum.iter().map(|s| s / RUNS as f64).collect();
+    let n = RUNS as f64;
+    let means: Vec<f64> = nees_sum.iter().map(|s| s / n).collect();
     let average = means.iter().sum::<f64>() / means.len() as f64;
+    let constrained = params.filter().observability_constrained();
     for (j, t) in EPOCHS_S.iter().enumerate() {
         println!(
-            "t = {t} s: mean NEES nav {:.2}, position {:.2}",
+            "observability-constrained {constrained}, t = {t} s: mean NEES nav {:.2}, position \
+             {:.2}, yaw (1 dof) {:.2}",
             means[j],
-            nees_pos_sum[j] / RUNS as f64
+            nees_pos_sum[j] / n,
+            yaw_sum[j] / n
         );
     }
-    println!(
-        "epoch-averaged mean 9-dof NEES {average:.2} in [{lo:.2}, {hi:.2}]; per-epoch interval \
-         [{elo:.2}, {ehi:.2}]"
-    );
+    let ekf_rms = (ekf_sq / n).sqrt();
+    let ins_rms = (ins_sq / n).sqrt();
     println!(
         "final horizontal error RMS over {RUNS} runs: EKF {ekf_rms:.3} m, INS {ins_rms:.3} m; \
          ZUPTs per run {}",
-        zupts / runs
+        zupts / RUNS as usize
+    );
+    MonteCarlo {
+        means,
+        average,
+        position: nees_pos_sum.iter().map(|s| s / n).collect(),
+        yaw: yaw_sum.iter().map(|s| s / n).collect(),
+        ekf_rms,
+        ins_rms,
+    }
+}
+
+/// The mean NEES, epoch by epoch and averaged, inside its chi-square intervals.
+fn assert_consistent(mc: &MonteCarlo) {
+    let runs = RUNS as usize;
+    let (lo, hi) = mean_nees_interval(9, runs, MEAN_PROBABILITY).unwrap();
+    let (elo, ehi) = mean_nees_interval(9, runs, EPOCH_PROBABILITY).unwrap();
+    println!(
+        "epoch-averaged mean 9-dof NEES {:.2} in [{lo:.2}, {hi:.2}]; per-epoch interval \
+         [{elo:.2}, {ehi:.2}]",
+        mc.average
     );
     assert!(
-        average > lo && average < hi,
-        "average NEES {average} outside [{lo}, {hi}]"
+        mc.average > lo && mc.average < hi,
+        "average NEES {} outside [{lo}, {hi}]",
+        mc.average
     );
     for (j, t) in EPOCHS_S.iter().enumerate() {
-        let m = means[j];
+        let m = mc.means[j];
         assert!(
             m > elo && m < ehi,
             "t = {t} s: mean NEES {m} outside [{elo}, {ehi}]"
         );
     }
+}
+
+#[test]
+fn ekf_nhc_nees_is_consistent_and_error_is_far_below_ins() {
+    let mc = monte_carlo(filter_params());
+    assert_consistent(&mc);
     assert!(
-        ekf_rms < EKF_OVER_INS_MAX * ins_rms,
-        "EKF {ekf_rms} m vs INS {ins_rms} m"
+        mc.ekf_rms < EKF_OVER_INS_MAX * mc.ins_rms,
+        "EKF {} m vs INS {} m",
+        mc.ekf_rms,
+        mc.ins_rms
+    );
+}
+
+/// The NHC at the sigma of the simulated world (1 mm/s both ways: it holds exactly).
+///
+/// - **Without the observability constraint** the linearised filter learns an absolute heading
+///   it cannot observe: its yaw NEES (1 dof) leaves the interval within 30 s and reaches about
+///   140 at 60 s (the 9-dof NEES about 1000), the known EKF inconsistency along an unobservable
+///   direction.
+/// - **With it** the yaw and position NEES stay in their intervals. The 9-dof NEES still
+///   grows (about 35 at 60 s): the NHC's linearisation drops the product of the forward-speed
+///   error and the yaw error (here up to 0.17 m/s times 0.04 rad, 7 mm/s against a 1 mm/s
+///   sigma), which a second-order term would carry and a first-order filter cannot.
+#[test]
+fn an_exact_nhc_keeps_yaw_and_position_consistent_with_the_observability_constraint_only() {
+    let exact = |constrained: bool| {
+        let toml = format!(
+            "[filter]\nmechanization = \"flat\"\nobservability_constrained = {constrained}\n\
+             [nhc]\nlateral_sigma_mps = 0.001\nvertical_sigma_mps = 0.001\n\
+             [zupt]\nsigma_mps = 0.002"
+        );
+        EkfNhcSpec::from_toml(&toml).unwrap().validate().unwrap()
+    };
+    let runs = RUNS as usize;
+    let (ylo, yhi) = mean_nees_interval(1, runs, EPOCH_PROBABILITY).unwrap();
+    let (plo, phi) = mean_nees_interval(3, runs, MEAN_PROBABILITY).unwrap();
+    let constrained = monte_carlo(exact(true));
+    for (j, t) in EPOCHS_S.iter().enumerate() {
+        let y = constrained.yaw[j];
+        assert!(
+            y > ylo && y < yhi,
+            "t = {t} s: yaw NEES {y} outside [{ylo}, {yhi}]"
+        );
+    }
+    let position = constrained.position.iter().sum::<f64>() / EPOCHS_S.len() as f64;
+    assert!(
+        position > plo && position < phi,
+        "average position NEES {position} outside [{plo}, {phi}]"
+    );
+    let plain = monte_carlo(exact(false));
+    let last = plain.yaw[EPOCHS_S.len() - 1];
+    assert!(
+        last > yhi,
+        "without the constraint: yaw NEES {last} at 60 s (interval top {yhi})"
     );
 }
 

@@ -1,8 +1,9 @@
 //! EKF-NHC's heading against its own uncertainty: on the simulated robot's paper-protocol test
 //! runs R2 and R5 (Monte Carlo runs 1-3), the yaw error, its 1-sigma, the horizontal position
-//! error and its 1-sigma, and the gyro z bias 1-sigma, every 60 s, with the configured NHC sigma
-//! (0.02 m/s) and a tight one (0.003 m/s). docs/physics.md section 5 ("The NHC's noise") quotes
-//! it.
+//! error and its 1-sigma, and the gyro z bias 1-sigma, every 50 s, with the configured NHC sigma
+//! (0.02 m/s) and a tight one (0.003 m/s), each without and with the observability constraint
+//! (`[ekf-nhc.filter] observability_constrained`). docs/physics.md section 5 ("The NHC's
+//! noise" and "The observability constraint") quotes it.
 //!
 //! ```text
 //! cargo run --release -p benchmarks --example ekf_nhc_heading
@@ -16,9 +17,13 @@ fn main() -> anyhow::Result<()> {
         let records = load_dataset("rosbot", run)?;
         for name in ["R2", "R5"] {
             let rec = &records[name];
-            for sigma_mps in [0.02, 0.003] {
+            for (sigma_mps, constrained) in
+                [(0.02, false), (0.003, false), (0.02, true), (0.003, true)]
+            {
                 let params = benchmarks::methods::ekf_nhc::ekf_nhc_params(&cfg, rec)?
                     .with_nhc_sigmas(sigma_mps, sigma_mps)?;
+                let params =
+                    params.with_filter(params.filter().with_observability_constraint(constrained));
                 let mut filter = baselines::ekf::EkfNhc::new(params);
                 let mut rows = Vec::new();
                 let truth = &rec.truth;
@@ -43,7 +48,7 @@ fn main() -> anyhow::Result<()> {
                     }
                     Ok(())
                 })?;
-                println!("run {run}, {name}, NHC sigma {sigma_mps} m/s");
+                println!("run {run}, {name}, NHC sigma {sigma_mps} m/s, observability-constrained {constrained}");
                 for r in rows {
                     println!("  {r}");
                 }

@@ -3,7 +3,7 @@
 //! of the dense product. Fixed capacity, no heap allocation.
 
 use super::state::{ErrorMatrix, N};
-use nalgebra::{Matrix3, SMatrix};
+use nalgebra::{Matrix3, SMatrix, Vector3};
 
 /// Largest number of nonzero blocks (25 would be a dense 15x15).
 pub const MAX_BLOCKS: usize = 25;
@@ -42,6 +42,23 @@ impl BlockMatrix {
         // at most 25 distinct 3x3 blocks exist in a 15x15 matrix, so this never overflows
         self.blocks[self.len] = (row, col, *m);
         self.len += 1;
+    }
+
+    /// The block at (`row`, `col`), if it is nonzero.
+    pub fn block(&self, row: usize, col: usize) -> Option<&Matrix3<f64>> {
+        self.blocks()
+            .iter()
+            .find(|b| b.0 == row && b.1 == col)
+            .map(|b| &b.2)
+    }
+
+    /// Sets column `j` (0-2) of the block at (`row`, `col`) to `v`, adding the block if absent.
+    pub fn set_block_column(&mut self, row: usize, col: usize, j: usize, v: &Vector3<f64>) {
+        let mut m = self.block(row, col).copied().unwrap_or_else(Matrix3::zeros);
+        let delta = v - m.column(j);
+        m.fill(0.0);
+        m.set_column(j, &delta);
+        self.add(row, col, &m);
     }
 
     /// Every block times `s`.

@@ -8,6 +8,8 @@
 //! origin_lat_deg = 32.8              # used only when the initial pose has no geodetic position
 //! origin_lon_deg = 35.0
 //! origin_height_m = 0.0
+//! observability_constrained = true   # keep the updates from learning the heading they cannot
+//!                                    # observe (ErrorStateEkf); FilterSpec's own default is false
 //!
 //! [ekf-nhc.filter.noise]             # Xsens DOT datasheet values (docs/physics.md section 2)
 //! accel_noise_density_ug_per_sqrt_hz = 120.0
@@ -145,6 +147,10 @@ pub struct FilterSpec {
     pub noise: NoiseSpec,
     /// Initial uncertainty.
     pub initial: InitialSpec,
+    /// Keep the yaw direction unobservable to updates that cannot observe it (body-frame
+    /// velocities, the NHC): the observability-constrained EKF (see
+    /// [`crate::ekf::ErrorStateEkf`]). Off for a filter with absolute position updates.
+    pub observability_constrained: bool,
 }
 
 impl Default for FilterSpec {
@@ -158,6 +164,7 @@ impl Default for FilterSpec {
             origin_height_m: h.height,
             noise: NoiseSpec::default(),
             initial: InitialSpec::default(),
+            observability_constrained: false,
         }
     }
 }
@@ -176,6 +183,7 @@ pub struct FilterParams {
     initial_sigma: InitialSigma,
     accel_bias_gm_sigma: f64,
     gyro_bias_gm_sigma: f64,
+    observability_constrained: bool,
 }
 
 /// The figures of the IMU a filter is matched to, SI units (what a simulation knows of the
@@ -245,6 +253,17 @@ impl FilterParams {
     /// Gauss-Markov sigma of the gyro bias instability [rad/s].
     pub fn gyro_bias_gm_sigma(&self) -> f64 {
         self.gyro_bias_gm_sigma
+    }
+
+    /// Whether updates are kept from observing yaw (see [`FilterSpec::observability_constrained`]).
+    pub fn observability_constrained(&self) -> bool {
+        self.observability_constrained
+    }
+
+    /// These parameters with the observability constraint on or off.
+    pub fn with_observability_constraint(mut self, on: bool) -> Self {
+        self.observability_constrained = on;
+        self
     }
 
     /// These parameters with another mechanization (every kind is valid).
@@ -410,6 +429,7 @@ impl FilterSpec {
             },
             accel_bias_gm_sigma: ba_gm,
             gyro_bias_gm_sigma: bg_gm,
+            observability_constrained: self.observability_constrained,
         })
     }
 }
@@ -538,6 +558,7 @@ impl Default for EkfNhcSpec {
         Self {
             filter: FilterSpec {
                 mechanization: MechanizationKind::Flat,
+                observability_constrained: true,
                 ..FilterSpec::default()
             },
             nhc: NhcSpec::default(),

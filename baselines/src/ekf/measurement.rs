@@ -16,7 +16,7 @@
 //! v^b_est = v^b_true + C_n^b dv + C_n^b [v^n x] psi to first order.
 
 use super::attitude::h_eta;
-use super::state::{Nominal, ATT, N, POS, VEL};
+use super::state::{ErrorVector, Nominal, ATT, N, POS, VEL};
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 use nav::{wrap_angle, Euler, Nav, Vec3};
 
@@ -29,6 +29,20 @@ pub struct Measurement<const M: usize> {
     pub h: SMatrix<f64, M, N>,
     /// Measurement noise covariance R.
     pub r: SMatrix<f64, M, M>,
+}
+
+impl<const M: usize> Measurement<M> {
+    /// This measurement with its Jacobian projected off the error-state direction `n`:
+    /// H' = H - (H n) n^T / (n^T n), so that H' n = 0 (the observability-constrained EKF's
+    /// measurement Jacobian, Hesch et al. 2014, eq. 30).
+    pub fn without_direction(&self, n: &ErrorVector) -> Self {
+        let hn = self.h * n;
+        Self {
+            innovation: self.innovation,
+            h: self.h - hn * (n.transpose() / n.norm_squared()),
+            r: self.r,
+        }
+    }
 }
 
 /// A measurement model of dimension `M`.

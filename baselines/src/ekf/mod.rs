@@ -21,6 +21,23 @@
 //! nominal state is then corrected by x and x is reset to zero. A P or S without a Cholesky
 //! factor is [`crate::Error::NotPositiveDefinite`] with the time.
 //!
+//! # The observability constraint
+//!
+//! With body-frame velocities and the NHC as its only updates, a filter cannot observe the
+//! absolute heading: turning the whole solution about the vertical by a small angle moves the
+//! error state along n(v) = (psi = e_D, velocity error = e_D x v) and changes nothing any of
+//! those measurements sees. The linearised EKF nevertheless gains information along n, because
+//! every update moves the estimate and the next step's Phi is evaluated at the moved estimate:
+//! the direction the last H was blind to is not the one Phi carries forward (Huang, Mourikis
+//! and Roumeliotis, *Observability-based rules for designing consistent EKF SLAM estimators*,
+//! IJRR 29, 2010). Its yaw sigma then shrinks while the yaw error grows (docs/physics.md
+//! section 5). With `observability_constrained` ([`FilterSpec`]) the filter applies the
+//! observability-constrained EKF of Hesch et al. (*Consistency analysis and improvement of
+//! vision-aided inertial navigation*, IEEE T-RO 30, 2014, eqs. 25 and 30) to this one
+//! direction: each step's Phi maps n at the last linearisation velocity v_ref onto n at the
+//! step's end, and each H is projected off n(v_ref). A filter with absolute position or
+//! navigation-frame velocity fixes observes the heading and leaves the constraint off.
+//!
 //! # State (index blocks in [`state`])
 //!
 //! | block | states | quantity |

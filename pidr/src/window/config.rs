@@ -19,6 +19,7 @@
 //! r_inflation = 1.0
 //! correlation_factor = true
 //! current_state = true
+//! observability_constrained = true
 //! use_nhc = false
 //! validation_fraction = 0.2
 //! cross_fit = false
@@ -40,6 +41,7 @@
 //! | `r_inflation` | factor on the learned variances in the filter | >= 1 |
 //! | `correlation_factor` | also multiply them by max(1, T_int / update_interval_s), T_int the correlation time of the held-out errors ([`super::train`]) | bool |
 //! | `current_state` | carry the water current as states of the filter where the data documents its prior ([`baselines::ekf::current`]: the AUV) | bool |
+//! | `observability_constrained` | keep the filter's updates (body velocity, NHC) from learning the absolute heading they cannot observe: the observability-constrained EKF ([`baselines::ekf::ErrorStateEkf`]; with water-current states only the 15-state transition is constrained) | bool |
 //! | `use_nhc` | also apply the non-holonomic constraint at every update (ground robots) | bool |
 //! | `validation_fraction` | the last part of every training trajectory's labelled windows, held out of the fit to calibrate the learned variances (0: no calibration) | [0, 0.5] |
 //! | `cross_fit` | calibrate instead on each training trajectory left out of a fit on the others (one more training per trajectory; the model is then fitted on all of them, nothing held out); needs two or more | bool |
@@ -88,6 +90,8 @@ pub struct WindowSpec {
     pub correlation_factor: bool,
     /// Water-current states in the filter where the data documents the current's prior.
     pub current_state: bool,
+    /// The observability constraint on the filter's heading.
+    pub observability_constrained: bool,
     /// Non-holonomic constraint beside the learned velocity.
     pub use_nhc: bool,
     /// Held-out fraction of each training trajectory's labelled windows.
@@ -117,6 +121,7 @@ impl Default for WindowSpec {
             r_inflation: 1.0,
             correlation_factor: true,
             current_state: true,
+            observability_constrained: true,
             use_nhc: false,
             validation_fraction: 0.2,
             cross_fit: false,
@@ -327,6 +332,10 @@ impl WindowConfig {
     /// prior.
     pub fn current_state(&self) -> bool {
         self.spec.current_state
+    }
+    /// Whether the filter keeps its updates from observing the absolute heading.
+    pub fn observability_constrained(&self) -> bool {
+        self.spec.observability_constrained
     }
     /// Held-out fraction of each training trajectory's labelled windows.
     pub fn validation_fraction(&self) -> f64 {

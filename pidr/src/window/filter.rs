@@ -6,7 +6,9 @@
 //! non-holonomic constraint at the same epochs. Where the data documents a water current
 //! (`with_current`, `[window] current_state`), the filter carries it as states
 //! ([`baselines::ekf::current`]): the network's velocity, like the NHC, is then a velocity
-//! through the water.
+//! through the water. Neither a body-frame velocity nor the NHC observes the absolute heading,
+//! and the filter is kept from learning it (`[window] observability_constrained`,
+//! [`baselines::ekf::ErrorStateEkf`]).
 //!
 //! Before the first full window (the first `window_s` of the run) the filter only predicts.
 //! The network reads the same IMU samples the filter integrates, and consecutive windows
@@ -53,9 +55,10 @@ impl WindowEkf {
     /// non-holonomic constraint `nhc`.
     pub fn new(model: Arc<WindowModel>, filter: FilterParams, nhc: NonHolonomic) -> Self {
         let nhc = model.config().use_nhc().then_some(nhc);
+        let constrained = model.config().observability_constrained();
         Self {
             model,
-            filter,
+            filter: filter.with_observability_constraint(constrained),
             nhc,
             current: None,
             last: None,

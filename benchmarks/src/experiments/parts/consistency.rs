@@ -227,7 +227,7 @@ pub fn consistency(study: &mut Study) -> Result<PartResults> {
                 frozen: &mut frozen,
             };
             for m in &methods {
-                first_cells.push((m.run)(&mut rec, &split)?);
+                first_cells.push(per_trajectory((m.run)(&mut rec, &split), &first));
             }
         }
         let others: Vec<Vec<Vec<Result<Evaluation>>>> = (1..settings.runs as u64)
@@ -240,7 +240,10 @@ pub fn consistency(study: &mut Study) -> Result<PartResults> {
                     test: &test,
                 };
                 let mut ctx = frozen.clone();
-                methods.iter().map(|m| (m.run)(&mut ctx, &split)).collect()
+                Ok(methods
+                    .iter()
+                    .map(|m| per_trajectory((m.run)(&mut ctx, &split), &test))
+                    .collect())
             })
             .collect::<Result<_>>()?;
         for (mi, m) in methods.iter().enumerate() {
@@ -267,6 +270,19 @@ pub fn consistency(study: &mut Study) -> Result<PartResults> {
     });
     part.wall_s = start.elapsed().as_secs_f64();
     Ok(part)
+}
+
+/// A method's cells of one run, one per test trajectory: a failure of the whole split (the
+/// NHC fit on the training runs diverging, say) is a failed run of every trajectory's row,
+/// with its reason, and the other runs go on.
+fn per_trajectory(
+    cells: Result<Vec<Result<Evaluation>>>,
+    test: &[TrajectoryRecord],
+) -> Vec<Result<Evaluation>> {
+    match cells {
+        Ok(c) => c,
+        Err(e) => test.iter().map(|_| Err(anyhow::anyhow!("{e:#}"))).collect(),
+    }
 }
 
 /// A filter's statistics the test averages: the position NEES (3 dof) and the NIS of its
