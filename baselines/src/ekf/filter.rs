@@ -131,9 +131,9 @@ fn constrain_yaw(a: &mut BlockMatrix, v_ref: &Vector3<f64>, v_end: &Vector3<f64>
 /// A 15-state error-state extended Kalman filter (see the module doc of [`super`]).
 #[derive(Clone, Debug)]
 pub struct ErrorStateEkf {
+    p: ErrorMatrix,
     params: FilterParams,
     nominal: Nominal,
-    p: ErrorMatrix,
     /// With the observability constraint: the velocity v_ref at which the yaw direction the
     /// updates must leave unobserved is defined (the last prediction's end, before updates).
     yaw_reference_v: Option<Vector3<f64>>,
@@ -255,22 +255,50 @@ impl ErrorStateEkf {
         let f_n: Vector3<f64> = (self.nominal.c_b_n() * inc.dv).vector() / dt;
         let f = system_blocks(&self.nominal, &f_n);
         let order = self.params.discretisation_order();
-        let mut a = transition_blocks(&f, dt, order);
+        let a = transition_blocks(&f, dt, order);
         let q = process_noise(&self.params, &a, dt, order);
         self.nominal.step(inc);
+        if self.yaw_reference_v.is_some() {
+            // its own path: with the constraint's branch inline, the unconstrained step took
+            // about twice its time at the same instruction count (measured on 12k steps)
+            return self.constrained_covariance_step(a, &q, inc.t, on_transition);
+        }
+        self.p = a.sandwich(&self.p) + q;
+        self.check_propagated(inc.t)?;
+        on_transition(&a);
+        Ok(())
+    }
+
+    /// The covariance step with the observability constraint (see the module doc of
+    /// [`super`]): A constrained, then P = (I + A) P (I + A)^T + Q.
+    #[inline(never)]
+    fn constrained_covariance_step(
+        &mut self,
+        mut a: BlockMatrix,
+        q: &ErrorMatrix,
+        t: f64,
+        on_transition: impl FnOnce(&BlockMatrix),
+    ) -> Result<()> {
         if let Some(v_ref) = &mut self.yaw_reference_v {
             let v_end = self.nominal.v_n().vector();
             constrain_yaw(&mut a, v_ref, &v_end);
             *v_ref = v_end;
         }
         self.p = a.sandwich(&self.p) + q;
+        self.check_propagated(t)?;
+        on_transition(&a);
+        Ok(())
+    }
+
+    /// [`Error::NonFinite`] unless the nominal velocity and P stayed finite.
+    #[inline(always)]
+    fn check_propagated(&self, t: f64) -> Result<()> {
         if !(self.nominal.v_n().is_finite() && self.p[(0, 0)].is_finite()) {
             return Err(Error::NonFinite {
                 what: "EKF state after prediction".into(),
-                t: inc.t,
+                t,
             });
         }
-        on_transition(&a);
         Ok(())
     }
 
@@ -298,15 +326,21 @@ impl ErrorStateEkf {
         m: &Measurement<M>,
         gate: Option<f64>,
     ) -> Result<UpdateOutcome> {
+        if let Some(v_ref) = &self.yaw_reference_v {
+            let projected = m.without_direction(&yaw_direction(v_ref));
+            return self.update_unprojected(&projected, gate);
+        }
+        self.update_unprojected(m, gate)
+    }
+
+    /// [`Self::update_with`] with H as given.
+    #[inline(always)]
+    fn update_unprojected<const M: usize>(
+        &mut self,
+        m: &Measurement<M>,
+        gate: Option<f64>,
+    ) -> Result<UpdateOutcome> {
         let t = self.t();
-        let projected;
-        let m = match &self.yaw_reference_v {
-            Some(v_ref) => {
-                projected = m.without_direction(&yaw_direction(v_ref));
-                &projected
-            }
-            None => m,
-        };
         let blocks = nonzero_column_blocks(&m.h);
         let pht: SMatrix<f64, N, M> = times_ht(&self.p, &m.h, &blocks);
         let s = m.h * pht + m.r;
