@@ -28,8 +28,11 @@
 //! enlarges the innovations, and the sigma grows without bound; measured, 75 m/s after three
 //! steps). T_c is reported, not applied: with the equivalent white noise of a persistent
 //! violation (r_c max(1, T_c / dt)) the NHC loses most of its information and the position
-//! error of the real logs grew by orders of magnitude. docs/physics.md section 5 has the
-//! measurements.
+//! error of the real logs grew by orders of magnitude. With the observability constraint
+//! ([`super::ErrorStateEkf`]) the filter's heading variance is honest, and a slip that
+//! persists for seconds is partly taken up as heading error: (H P H^T)_c grows and the fitted
+//! sigma falls (this module's test vehicle, a 0.071 m/s RMS slip: 0.034 m/s with the
+//! constraint, 0.041 m/s without; configured NIS 2.8 against 4.1). docs/physics.md section 5 has the measurements.
 
 use super::autocorrelation::integrated_correlation;
 use super::hyperparams::EkfNhcParams;
@@ -156,9 +159,16 @@ mod tests {
         (imu, initial)
     }
 
+    /// The fit with the observability constraint off: this vehicle's heading is fixed, and a
+    /// filter free to let its heading drift (the constraint's honest yaw variance) takes more
+    /// of the slip as heading error (measured: fitted 0.034 m/s with the constraint, 0.041 m/s
+    /// without, against the slip's 0.071 m/s RMS; configured NIS 2.8 and 4.1), which is not
+    /// what this test is about.
     fn fit(slip: f64) -> NhcNoiseFit {
         let (imu, initial) = sliding(slip);
-        let (params, fit) = fit_nhc_noise(&EkfNhcParams::default(), &[(&imu, &initial)]).unwrap();
+        let defaults = EkfNhcParams::default();
+        let params = defaults.with_filter(defaults.filter().with_observability_constraint(false));
+        let (params, fit) = fit_nhc_noise(&params, &[(&imu, &initial)]).unwrap();
         let fit = fit.unwrap();
         assert_eq!(params.nhc().lateral_sigma(), fit.sigma_mps[0]);
         fit

@@ -231,7 +231,7 @@ pub struct McConsistency {
     pub runs: usize,
     /// Runs that failed, with the reason ("run 7: ...").
     pub failed: Vec<String>,
-    /// Mean PRMSE over the runs \[m\].
+    /// Mean PRMSE over the runs \[m\] (0 where none succeeded: `runs` is then 0).
     pub prmse_m: f64,
     /// The position NEES (3 dof).
     pub nees: Option<McSeries>,

@@ -383,6 +383,7 @@ fn rows_of(
                 None => failed.push(format!("run {}: no result", first_run + k as u64)),
             }
         }
+        // 0 where no run succeeded (the row's `runs` says so; the table shows "-")
         let prmse = ok.iter().map(|e| e.prmse_m).sum::<f64>() / ok.len().max(1) as f64;
         let mut r = row(&rec.name, ok.len(), failed, prmse);
         let mut notes = Vec::new();
@@ -428,8 +429,18 @@ fn rows_of(
     }
     if first.len() > 1 {
         let prmse = rows.iter().map(|r| r.prmse_m).sum::<f64>() / rows.len() as f64;
-        let mut r = row(POOLED, runs.len(), Vec::new(), prmse);
+        // a trajectory without a successful run has no PRMSE to pool
+        let scored = rows.iter().all(|r| r.runs > 0);
+        let mut r = row(
+            POOLED,
+            if scored { runs.len() } else { 0 },
+            Vec::new(),
+            prmse,
+        );
         let mut notes = Vec::new();
+        if !scored {
+            notes.push("a trajectory had no successful run: no pooled PRMSE".to_string());
+        }
         for (stat, (matched, dof)) in Stat::BOTH.into_iter().zip(&pooled) {
             let Some(dof) = *dof else { continue };
             if matched.len() < first.len() {

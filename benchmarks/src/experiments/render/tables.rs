@@ -349,7 +349,11 @@ pub(super) fn monte_carlo_table(mc: &MonteCarlo, protocol: &str) -> Option<Table
             } else {
                 format!("{} ({} failed)", r.runs, r.failed.len())
             }),
-            Cell::number(r.prmse_m, 2),
+            if r.runs == 0 {
+                Cell::text("-")
+            } else {
+                Cell::number(r.prmse_m, 2)
+            },
         ];
         match &r.nees {
             Some(s) => {
