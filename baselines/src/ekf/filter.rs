@@ -655,26 +655,14 @@ mod tests {
             v_x: 0.9,
             variance: 1e-4,
         };
-        let residue = |h: &dyn Fn() -> (f64, f64)| {
-            let (hn, norm) = h();
+        fn blind<const M: usize>(m: &Measurement<M>, dir: &ErrorVector) {
+            let (hn, norm) = ((m.h * dir).norm(), m.h.norm());
             assert!(hn < 1e-12 * norm, "|H n| = {hn} against |H| = {norm}");
-        };
-        residue(&|| {
-            let m = nhc.linearize(&n);
-            ((m.h * dir).norm(), m.h.norm())
-        });
-        residue(&|| {
-            let m = at.linearize(&n);
-            ((m.h * dir).norm(), m.h.norm())
-        });
-        residue(&|| {
-            let m = body.linearize(&n);
-            ((m.h * dir).norm(), m.h.norm())
-        });
-        residue(&|| {
-            let m = speed.linearize(&n);
-            ((m.h * dir).norm(), m.h.norm())
-        });
+        }
+        blind(&nhc.linearize(&n), &dir);
+        blind(&at.linearize(&n), &dir);
+        blind(&body.linearize(&n), &dir);
+        blind(&speed.linearize(&n), &dir);
         // a velocity in the navigation frame (here a zero-velocity update) does see it
         let m = ZeroVelocity { sigma: 0.01 }.linearize(&n);
         assert!((m.h * dir).norm() > 0.5);
