@@ -76,6 +76,7 @@ pub mod hyperparams;
 pub mod measurement;
 pub mod navigator;
 pub mod nhc_fit;
+pub mod observability;
 pub mod propagation;
 pub mod state;
 pub mod stops;
