@@ -115,9 +115,9 @@ pub struct PositionCheck {
 /// A 15-state error-state extended Kalman filter (see the module doc of [`super`]).
 #[derive(Clone, Debug)]
 pub struct ErrorStateEkf {
-    p: ErrorMatrix,
     params: FilterParams,
     nominal: Nominal,
+    p: ErrorMatrix,
     /// With the observability constraint: the velocity v_ref at which the yaw direction the
     /// updates must leave unobserved is defined (the last prediction's end, before updates).
     yaw_reference_v: Option<Vector3<f64>>,
