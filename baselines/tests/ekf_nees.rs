@@ -144,10 +144,11 @@ fn monte_carlo(params: EkfNhcParams) -> MonteCarlo {
     let means: Vec<f64> = nees_sum.iter().map(|s| s / n).collect();
     let average = means.iter().sum::<f64>() / means.len() as f64;
     let constrained = params.filter().observability_constrained();
+    let second_order = params.nhc().second_order();
     for (j, t) in EPOCHS_S.iter().enumerate() {
         println!(
-            "observability-constrained {constrained}, t = {t} s: mean NEES nav {:.2}, position \
-             {:.2}, yaw (1 dof) {:.2}",
+            "observability-constrained {constrained}, second-order {second_order}, t = {t} s: \
+             mean NEES nav {:.2}, position {:.2}, yaw (1 dof) {:.2}",
             means[j],
             nees_pos_sum[j] / n,
             yaw_sum[j] / n
@@ -212,20 +213,23 @@ fn ekf_nhc_nees_is_consistent_and_error_is_far_below_ins() {
 ///   it cannot observe: its yaw NEES (1 dof) leaves the interval within 30 s and reaches about
 ///   140 at 60 s (the 9-dof NEES about 1000), the known EKF inconsistency along an unobservable
 ///   direction.
-/// - **With it** the yaw and position NEES stay in their intervals. The 9-dof NEES still
-///   grows (about 35 at 60 s): the NHC's linearisation drops the product of the forward-speed
-///   error and the yaw error (here up to 0.17 m/s times 0.04 rad, 7 mm/s against a 1 mm/s
-///   sigma), which a second-order term would carry and a first-order filter cannot.
+/// - **With it** the yaw and position NEES stay in their intervals.
+/// - **The second-order terms.** Without them the 9-dof NEES still grows (about 35 at 60 s):
+///   the NHC's first-order H drops the product of the forward-speed error and the yaw error
+///   (here up to 0.17 m/s times 0.04 rad, 7 mm/s against a 1 mm/s sigma). With them
+///   (`baselines::ekf::second_order`, on by default) it stays within a factor 1.5 of its 9
+///   dof (about 11 at 60 s).
 #[test]
 fn an_exact_nhc_keeps_yaw_and_position_consistent_with_the_observability_constraint_only() {
-    let exact = |constrained: bool| {
+    let exact_with = |constrained: bool, second_order: bool| {
         let toml = format!(
             "[filter]\nmechanization = \"flat\"\nobservability_constrained = {constrained}\n\
              [nhc]\nlateral_sigma_mps = 0.001\nvertical_sigma_mps = 0.001\n\
-             [zupt]\nsigma_mps = 0.002"
+             second_order = {second_order}\n[zupt]\nsigma_mps = 0.002"
         );
         EkfNhcSpec::from_toml(&toml).unwrap().validate().unwrap()
     };
+    let exact = |constrained: bool| exact_with(constrained, true);
     let runs = RUNS as usize;
     let (ylo, yhi) = mean_nees_interval(1, runs, EPOCH_PROBABILITY).unwrap();
     let (plo, phi) = mean_nees_interval(3, runs, MEAN_PROBABILITY).unwrap();
@@ -241,6 +245,19 @@ fn an_exact_nhc_keeps_yaw_and_position_consistent_with_the_observability_constra
     assert!(
         position > plo && position < phi,
         "average position NEES {position} outside [{plo}, {phi}]"
+    );
+    for (j, t) in EPOCHS_S.iter().enumerate() {
+        let nav = constrained.means[j];
+        assert!(
+            nav < 1.5 * 9.0,
+            "t = {t} s: 9-dof NEES {nav} with the second-order terms"
+        );
+    }
+    let first_order = monte_carlo(exact_with(true, false));
+    let nav = first_order.means[EPOCHS_S.len() - 1];
+    assert!(
+        nav > 2.0 * 9.0,
+        "without the second-order terms: 9-dof NEES {nav} at 60 s"
     );
     let plain = monte_carlo(exact(false));
     let last = plain.yaw[EPOCHS_S.len() - 1];

@@ -32,6 +32,7 @@
 //! interval_s = 0.1                   # 0: every IMU sample
 //! fit_on_training = false            # true: both sigmas fitted on a benchmark's training runs (nhc_fit)
 //! use_lever_arm = true               # hold the NHC at the body reference point the record's lever arm gives
+//! second_order = true                # carry the NHC's second-order terms (velocity error x attitude error)
 //!
 //! [ekf-nhc.zupt]
 //! enabled = true
@@ -461,6 +462,10 @@ pub struct NhcSpec {
     /// simulated run, a recording's map's `lever_arm_m`. A wheeled vehicle has no sideways
     /// velocity at its axles; an IMU away from them has, in every turn.
     pub use_lever_arm: bool,
+    /// Whether the NHC updates carry their second-order terms ([`super::second_order`]): the
+    /// product of the velocity error and the attitude error the first-order H drops, its mean
+    /// taken off the innovation and its covariance added to R.
+    pub second_order: bool,
 }
 
 impl Default for NhcSpec {
@@ -471,6 +476,7 @@ impl Default for NhcSpec {
             interval_s: 0.1,
             fit_on_training: false,
             use_lever_arm: true,
+            second_order: true,
         }
     }
 }
@@ -575,6 +581,7 @@ pub struct NhcParams {
     interval: f64,
     fit_on_training: bool,
     use_lever_arm: bool,
+    second_order: bool,
 }
 
 impl NhcParams {
@@ -598,6 +605,10 @@ impl NhcParams {
     /// gives.
     pub fn use_lever_arm(&self) -> bool {
         self.use_lever_arm
+    }
+    /// Whether the NHC updates carry their second-order terms ([`super::second_order`]).
+    pub fn second_order(&self) -> bool {
+        self.second_order
     }
 }
 
@@ -716,6 +727,12 @@ impl EkfNhcParams {
             validate::positive("ekf-nhc.nhc.lateral_sigma_mps", lateral_sigma)?;
         Ok(self)
     }
+    /// These parameters with the NHC's second-order terms on or off ([`super::second_order`]);
+    /// the rest stays.
+    pub fn with_nhc_second_order(mut self, second_order: bool) -> Self {
+        self.nhc.second_order = second_order;
+        self
+    }
     /// These parameters with the NHC sigmas `lateral_sigma` and `vertical_sigma` [m/s]
     /// (fitted on training runs by [`super::nhc_fit`], say); the rest stays.
     ///
@@ -770,6 +787,7 @@ impl EkfNhcSpec {
             )?,
             fit_on_training: n.fit_on_training,
             use_lever_arm: n.use_lever_arm,
+            second_order: n.second_order,
         };
         let zupt = ZuptParams {
             sigma: validate::positive("ekf-nhc.zupt.sigma_mps", z.sigma_mps)?,

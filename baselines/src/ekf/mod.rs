@@ -64,7 +64,9 @@
 //!
 //! Non-holonomic constraint and zero-velocity update for ground robots ([`EkfNhc`], navigator
 //! `ekf-nhc`), and generic position or position/velocity/attitude fixes with an arbitrary
-//! covariance and an attitude-mapping slot ([`PvaMeasurement`]) for the PiDR-EKF.
+//! covariance and an attitude-mapping slot ([`PvaMeasurement`]) for the PiDR-EKF. The NHC
+//! updates carry their second-order terms ([`second_order`]: the product of the velocity and
+//! attitude errors, its mean off the innovation and its covariance added to R).
 
 pub mod attitude;
 pub mod autocorrelation;
@@ -78,6 +80,7 @@ pub mod navigator;
 pub mod nhc_fit;
 pub mod observability;
 pub mod propagation;
+pub mod second_order;
 pub mod state;
 pub mod stops;
 

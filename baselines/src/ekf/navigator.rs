@@ -12,6 +12,7 @@
 use super::filter::ErrorStateEkf;
 use super::hyperparams::EkfNhcParams;
 use super::measurement::{MeasurementModel, NonHolonomic, NonHolonomicAt, ZeroVelocity};
+use super::second_order::{body_velocity_hessians, with_second_order};
 use super::stops::StopDetector;
 use crate::error::Result;
 use crate::morpi::sample_rate;
@@ -36,9 +37,11 @@ pub struct NhcInnovation {
     /// Time \[s\].
     pub t: f64,
     /// Innovation y (predicted minus measured: the estimate's lateral and vertical body
-    /// velocity at the constrained point) [m/s].
+    /// velocity at the constrained point, less the second-order terms' mean when the NHC
+    /// carries them) [m/s].
     pub y: [f64; 2],
-    /// The diagonal of H P H^T before the update [m^2/s^2] (S = H P H^T + R).
+    /// The diagonal of S - R before the update [m^2/s^2]: H P H^T, plus the second-order
+    /// terms' covariance when the NHC carries them (S = H P H^T + that + R).
     pub hph: [f64; 2],
     /// Its NIS y^T S^-1 y (2 degrees of freedom).
     pub nis: f64,
@@ -169,7 +172,17 @@ impl EkfNhc {
                     }
                     .linearize(ekf.nominal())
                 };
-                let hph = (m.h * ekf.covariance() * m.h.transpose()).diagonal();
+                let r_nhc = m.r.diagonal();
+                let m = if self.params.nhc().second_order() {
+                    let q = body_velocity_hessians(ekf.nominal(), [1, 2]);
+                    with_second_order(&m, &q, ekf.covariance())
+                } else {
+                    m
+                };
+                // what the innovation's variance has besides the NHC's own noise (with the
+                // second-order terms, their covariance too)
+                let hph =
+                    (m.h * ekf.covariance() * m.h.transpose()).diagonal() + m.r.diagonal() - r_nhc;
                 let outcome = ekf.update_with(&m, None)?;
                 self.nhc_innovations.push(NhcInnovation {
                     t: imu[k].t,
