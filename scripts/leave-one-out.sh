@@ -11,8 +11,8 @@
 # DIR: the folder of the recordings; OUT: a new folder; REFERENCE_SIGMA_M: the reference's
 # position noise, one sigma per axis in metres (about 0.1 for RTK); PROFILE: default quick;
 # METHODS: default the four filters (ekf-nhc,pidr-ekf,pidr-window-ekf,pidr-window-nhc).
-# Environment: PRESET, the IMU preset of the map (default xsens-dot: `simulate --list` lists
-# them); PIDR_BENCH, the binary (default `cargo run --release -q --`).
+# Environment: PRESET, the IMU preset of the map (benchmarks/maps/truth-schema.toml; default
+# xsens-dot: `simulate --list` lists them); PIDR_BENCH, the binary (default `cargo run --release -q --`).
 set -euo pipefail
 if [ $# -lt 3 ]; then
   sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'
@@ -20,7 +20,8 @@ if [ $# -lt 3 ]; then
 fi
 dir=$1 out=$2 sigma=$3 profile=${4:-quick}
 methods=${5:-ekf-nhc,pidr-ekf,pidr-window-ekf,pidr-window-nhc}
-bin=${PIDR_BENCH:-cargo run --release -q --}
+here=$(cd "$(dirname "$0")/.." && pwd)
+bin=${PIDR_BENCH:-cargo run --manifest-path $here/Cargo.toml --release -q --}
 if [ -e "$out" ]; then
   echo "leave-one-out.sh: $out exists; give a new folder" >&2
   exit 2
@@ -37,25 +38,9 @@ if [ ${#names[@]} -lt 2 ]; then
   exit 2
 fi
 mkdir -p "$out"
-cat > "$out/map.toml" <<EOF
-[imu]
-time_column = "t_s"
-time_unit = "s"
-accel_columns = ["f_x_mps2", "f_y_mps2", "f_z_mps2"]
-accel_unit = "m/s^2"
-gyro_columns = ["w_x_radps", "w_y_radps", "w_z_radps"]
-gyro_unit = "rad/s"
-axes = ["x", "y", "z"]
-preset = "${PRESET:-xsens-dot}"
-[reference]
-time_column = "t_s"
-time_unit = "s"
-position = "ned"
-position_columns = ["north_m", "east_m", "down_m"]
-velocity_columns = ["v_north_mps", "v_east_mps", "v_down_mps"]
-attitude_columns = ["roll_rad", "pitch_rad", "yaw_rad"]
-position_sigma_m = $sigma
-EOF
+sed "s/^preset = .*/preset = \"${PRESET:-xsens-dot}\"/" "$here/benchmarks/maps/truth-schema.toml" \
+  > "$out/map.toml"
+printf 'position_sigma_m = %s\n' "$sigma" >> "$out/map.toml"
 args=()
 for n in "${names[@]}"; do
   args+=(--recording "$n=$dir/$n.imu.csv,$dir/$n.gt.csv")

@@ -244,25 +244,8 @@ fn realdata_car_drives_import_with_their_glitch_packet_dropped() {
     assert_eq!(splits.len(), 4);
 }
 
-/// The map of pidr-bench's own CSV schema (the training runs of `realdata/*/train`).
-const SCHEMA_MAP: &str = r#"
-[imu]
-time_column = "t_s"
-time_unit = "s"
-accel_columns = ["f_x_mps2", "f_y_mps2", "f_z_mps2"]
-accel_unit = "m/s^2"
-gyro_columns = ["w_x_radps", "w_y_radps", "w_z_radps"]
-gyro_unit = "rad/s"
-axes = ["x", "y", "z"]
-preset = "xsens-dot"
-[reference]
-time_column = "t_s"
-time_unit = "s"
-position = "ned"
-position_columns = ["north_m", "east_m", "down_m"]
-velocity_columns = ["v_north_mps", "v_east_mps", "v_down_mps"]
-attitude_columns = ["roll_rad", "pitch_rad", "yaw_rad"]
-"#;
+/// The map of pidr-bench's own CSV schema (the training runs of `realdata/*/train`), as shipped.
+const SCHEMA_MAP: &str = include_str!("../maps/truth-schema.toml");
 
 /// Every built-in method that is not a floor (the floors always run).
 const ALL_METHODS: &str =

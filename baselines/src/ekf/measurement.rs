@@ -278,7 +278,7 @@ impl MeasurementModel<9> for PvaMeasurement {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::ekf::state::ErrorVector;
     use crate::ins::MechanizationKind;
@@ -288,7 +288,8 @@ mod tests {
     /// below 1e-6 relative.
     const JACOBIAN_TOL: f64 = 1e-5;
 
-    fn nominal() -> Nominal {
+    /// A moving, tilted and turned nominal state for the measurement tests.
+    pub(crate) fn nominal() -> Nominal {
         let pose = PoseSample {
             t: 0.0,
             p_n: Vec3::new(3.0, 4.0, 0.0),

@@ -91,21 +91,9 @@ pub fn with_second_order<const M: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::ekf::measurement::tests::nominal;
     use crate::ekf::measurement::{BodyVelocity, MeasurementModel};
     use crate::ekf::state::{ErrorVector, N};
-    use crate::ins::MechanizationKind;
-    use nav::{Euler, Geodetic, PoseSample, Vec3};
-
-    fn nominal() -> Nominal {
-        let pose = PoseSample {
-            t: 0.0,
-            p_n: Vec3::new(3.0, 4.0, 0.0),
-            v_n: Vec3::new(1.2, -0.7, 0.1),
-            c_b_n: Euler::new(0.05, -0.03, 0.8).to_rotation(),
-            geodetic: None,
-        };
-        Nominal::new(MechanizationKind::Flat, &pose, 0.0, Geodetic::haifa())
-    }
 
     /// The exact innovation of a body velocity measured without noise at the truth that
     /// `estimate` is wrong by `dx`, against H dx and H dx + (1/2) x^T Q x: the first-order
