@@ -77,7 +77,7 @@ pub fn with_second_order<const M: usize>(
     p: &ErrorMatrix,
 ) -> Measurement<M> {
     let px = velocity_attitude_block(p);
-    let qp: Vec<Hessian> = hessians.iter().map(|q| q * px).collect();
+    let qp: [Hessian; M] = std::array::from_fn(|i| hessians[i] * px);
     let mut out = *m;
     for i in 0..M {
         out.innovation[i] -= 0.5 * qp[i].trace();
